@@ -1,0 +1,32 @@
+# The two commands a user types on a fresh machine:  make demo  and  make test.
+# Each target creates and fills the local virtual environment .venv by itself.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.satfmu-installed
+
+.PHONY: demo test fmus bench clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e ".[dev,cosim,study]"
+	touch $(STAMP)
+
+fmus: $(STAMP)                     ## build every FMU into models/ and validate it
+	$(PY) build_scripts/build_fmus.py
+
+demo: fmus                         ## the main job: FMUs, the paper's co-simulation, plots, summary
+	$(PY) examples/run_demo.py
+
+test: fmus                         ## the test suite
+	$(PY) -m pytest tests
+
+bench: fmus                        ## benchmarks: ratios measured side by side
+	$(PY) build_scripts/bench_attitude_fmu.py
+
+clean:
+	rm -rf models/*.fmu results
+
+readme: $(STAMP)                   ## rebuild the FMUs and rewrite README's interface tables
+	$(PY) build_scripts/build_fmus.py --update-readme

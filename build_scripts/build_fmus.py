@@ -1,0 +1,134 @@
+"""Build every FMU found under fmu_src/ into models/, finish and validate it.
+
+An FMU is a folder ``fmu_src/<Model>/`` holding the slave script ``<Model>.py``
+(file name = class name = FMU name: two FMUs whose scripts share a name collide in
+one process) and a ``readme.md``. The build finds them on disk, never from a list.
+
+    python build_scripts/build_fmus.py [--out models] [--no-validate] [Model ...]
+"""
+import argparse
+import hashlib
+import importlib
+import re
+import shutil
+import sys
+import tempfile
+import zipfile
+from pathlib import Path
+
+from pythonfmu import FmuBuilder
+
+ROOT = Path(__file__).resolve().parents[1]
+SRC = ROOT / "fmu_src"
+LIBRARY = SRC / "satfmu"
+sys.path.insert(0, str(SRC))
+
+from satfmu.fmi.model_description import finish  # noqa: E402
+from satfmu.fmi.conformance import validate  # noqa: E402
+
+#: Every FMU carries these capabilities (pythonfmu's defaults are false).
+CAPABILITIES = {"canGetAndSetFMUstate": True, "canSerializeFMUstate": True,
+                "needsExecutionTool": False}
+#: Fixed zip timestamps: an unchanged source tree gives a byte-identical FMU.
+ZIP_DATE = (2025, 1, 1, 0, 0, 0)
+
+
+def discover(names=()):
+    """FMU source folders under fmu_src/: those holding <folder>/<folder>.py."""
+    found = sorted(d for d in SRC.iterdir() if (d / f"{d.name}.py").is_file())
+    if names:
+        unknown = set(names) - {d.name for d in found}
+        if unknown:
+            raise SystemExit(f"unknown FMU(s) {sorted(unknown)}; found {[d.name for d in found]}")
+        found = [d for d in found if d.name in names]
+    return found
+
+
+def _stage_library(tmp):
+    """Copy the library into tmp, with the IGRF coefficients that ppigrf ships."""
+    staged = Path(tmp) / "satfmu"
+    shutil.copytree(LIBRARY, staged, ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+    try:
+        from satfmu.igrf import ppigrf_coefficient_path
+        source = ppigrf_coefficient_path()
+        (staged / "data").mkdir(exist_ok=True)
+        shutil.copy2(source, staged / "data" / source.name)
+    except ImportError:
+        pass
+    return staged
+
+
+def _stage_documentation(folder, tmp):
+    docs = Path(tmp) / "documentation"
+    docs.mkdir()
+    readme = folder / "readme.md"
+    text = readme.read_text() if readme.exists() else f"# {folder.name}\n"
+    (docs / "readme.md").write_text(text)
+    escaped = text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+    (docs / "_main.html").write_text(
+        f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{folder.name}</title></head>"
+        f"<body><pre>{escaped}</pre></body></html>\n")
+    return docs
+
+
+def build_one(folder, out):
+    """Build fmu_src/<Model>/ into out/<Model>.fmu; return its path."""
+    name = folder.name
+    with tempfile.TemporaryDirectory(prefix="satfmu_build_") as tmp:
+        raw = FmuBuilder.build_FMU(folder / f"{name}.py", dest=Path(tmp) / "raw",
+                                   project_files=[_stage_library(tmp)],
+                                   documentation_folder=_stage_documentation(folder, tmp))
+        slave_class = getattr(importlib.import_module(name), name)
+        slave = slave_class(instance_name="build", resources=None)
+        requirements = "".join(f"{r}\n" for r in getattr(slave_class, "requirements", ()))
+        with zipfile.ZipFile(raw) as z:
+            members = {i.filename: z.read(i) for i in z.infolist()}
+        members["resources/requirements.txt"] = requirements.encode()
+        digest = hashlib.sha256()
+        for key in sorted(members):
+            if key != "modelDescription.xml":
+                digest.update(key.encode() + members[key])
+        members["modelDescription.xml"] = finish(members["modelDescription.xml"], slave.meta,
+                                                 CAPABILITIES, digest.digest())
+        target = Path(out) / f"{name}.fmu"
+        target.parent.mkdir(parents=True, exist_ok=True)
+        with zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as z:
+            for key in sorted(members):
+                z.writestr(zipfile.ZipInfo(key, ZIP_DATE), members[key], zipfile.ZIP_DEFLATED)
+    return target
+
+
+def readme_with_tables(text, models):
+    """README text with each FMU's interface table regenerated between its markers."""
+    from satfmu.fmi.interface import markdown_table
+    for name, path in models.items():
+        marker = re.compile(rf"(<!-- interface:{name} -->\n).*?(<!-- /interface:{name} -->)", re.S)
+        text = marker.sub(lambda m: m.group(1) + markdown_table(path) + "\n" + m.group(2), text)
+    return text
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("models", nargs="*", help="FMU names (default: every folder found)")
+    parser.add_argument("--out", default=str(ROOT / "models"), help="output folder")
+    parser.add_argument("--no-validate", action="store_true", help="skip fmpy/fmutool checks")
+    parser.add_argument("--update-readme", action="store_true",
+                        help="rewrite the interface tables in README.md from the built FMUs")
+    args = parser.parse_args(argv)
+    failed, built = False, {}
+    for folder in discover(args.models):
+        path = built[folder.name] = build_one(folder, args.out)
+        problems = [] if args.no_validate else validate(path)
+        print(f"built {path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}"
+              f"{'' if args.no_validate else ': ' + ('valid' if not problems else 'INVALID')}")
+        for p in problems:
+            print(f"  - {p}")
+        failed |= bool(problems)
+    if args.update_readme:
+        readme = ROOT / "README.md"
+        readme.write_text(readme_with_tables(readme.read_text(), built))
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

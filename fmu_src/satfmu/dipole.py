@@ -1,0 +1,69 @@
+"""The paper's geomagnetic dipole (scalar path).
+
+The dipole is aligned with Earth's spin axis, moment m = -mu_e z_N, so the field
+points north at the equator. mu_e has mu0/(4 pi) folded in [T m^3].
+"""
+import math
+
+from .frames import dot, norm, orbit_angles, orbital_frame
+from .errors import InvalidOrbitStateError
+
+#: Dipole moment [T m^3] of IGRF-14 at 2025.0: a^3 sqrt(g10^2 + g11^2 + h11^2),
+#: a = 6371.2 km, rounded as in DESIGN section 1.
+DIPOLE_MOMENT = 7.7e15
+
+
+def dipole_scale(radius, moment=DIPOLE_MOMENT):
+    """lam = mu_e / r^3 [T], the equatorial field strength at orbit radius r [m]."""
+    if not radius > 0.0:
+        raise InvalidOrbitStateError(f"orbit radius: expected > 0 m, got {radius!r}")
+    return moment / (radius * radius * radius)
+
+
+def paper_dipole_O(u, inc, lam):
+    """Field in the orbital frame, the paper's eq. 2.
+
+    Parameters
+    ----------
+    u : float, argument of latitude [rad].
+    inc : float, orbit inclination [rad].
+    lam : float, mu_e / r^3 [T].
+
+    Returns
+    -------
+    a_O : 3-tuple, field in O components [T].
+    """
+    si = math.sin(inc)
+    return (lam * math.cos(u) * si, lam * math.cos(inc), -2.0 * lam * math.sin(u) * si)
+
+
+def paper_dipole_from_state(r_N, v_N, moment=DIPOLE_MOMENT):
+    """(a_O, lam): the paper's dipole field in O [T] at ECI state (r [m], v [m/s])."""
+    u, inc, _ = orbit_angles(r_N, v_N)
+    lam = dipole_scale(norm(r_N), moment)
+    return paper_dipole_O(u, inc, lam), lam
+
+
+def dipole_N(r_N, m_N):
+    """Field of a centred dipole, B = [3 (m.rhat) rhat - m] / r^3, ECI components [T].
+
+    Parameters
+    ----------
+    r_N : 3-tuple, position [m].
+    m_N : 3-tuple, dipole moment with mu0/(4 pi) folded in [T m^3].
+    """
+    r = norm(r_N)
+    rh = (r_N[0] / r, r_N[1] / r, r_N[2] / r)
+    k = 3.0 * dot(m_N, rh)
+    f = 1.0 / (r * r * r)
+    return tuple(f * (k * rh[j] - m_N[j]) for j in range(3))
+
+
+def field_O_from_N(b_N, r_N, v_N):
+    """Rotate an ECI field [T] into the orbital frame at state (r, v)."""
+    C_ON = orbital_frame(r_N, v_N)
+    return (dot(C_ON[0], b_N), dot(C_ON[1], b_N), dot(C_ON[2], b_N))
+
+
+__all__ = ["DIPOLE_MOMENT", "dipole_scale", "paper_dipole_O", "paper_dipole_from_state",
+           "dipole_N", "field_O_from_N"]

@@ -1,0 +1,84 @@
+"""A thin host-side handle on one FMU instance, on top of fmpy's FMU2Slave.
+
+Adds what every satfmu caller (tests, examples, the master, benchmarks) needs:
+access by variable name, typed get/set, and the FMU's log messages collected as
+(status, message) pairs instead of printed.
+"""
+from ctypes import byref
+
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import (FMU2Slave, calloc, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, free)
+from fmpy.logging import addLoggerProxy
+
+STATUS_LABELS = ["ok", "warning", "discard", "error", "fatal", "pending"]
+
+
+class FmuInstance:
+    """One instantiated FMU.
+
+    Parameters
+    ----------
+    path : FMU file; or ``unzipped`` (a folder fmpy extracted) with ``model_description``.
+    name : instance name.
+    """
+
+    def __init__(self, path, name="instance", unzipped=None, model_description=None):
+        self.md = model_description or read_model_description(str(path))
+        self.unzipped = unzipped or extract(str(path))
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.vr = {n: v.valueReference for n, v in self.vars.items()}
+        self.log = []
+        self._callbacks = fmi2CallbackFunctions()
+        self._callbacks.logger = fmi2CallbackLoggerTYPE(self._on_log)
+        self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        addLoggerProxy(byref(self._callbacks))
+        self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.unzipped,
+                               modelIdentifier=self.md.coSimulation.modelIdentifier,
+                               instanceName=name)
+        self.slave.instantiate(callbacks=self._callbacks, loggingOn=True)
+
+    def _on_log(self, component, instance, status, category, message):
+        self.log.append((STATUS_LABELS[status], message.decode("utf-8", "replace")))
+
+    def initialize(self, start_time=0.0, stop_time=None, **parameters):
+        """setupExperiment, parameters by name, enter and exit initialisation mode."""
+        self.slave.setupExperiment(startTime=start_time, stopTime=stop_time)
+        self.slave.enterInitializationMode()
+        self.set(**parameters)
+        self.slave.exitInitializationMode()
+
+    def set(self, **values):
+        """Set variables by name (dots allowed via a dict: ``set(**{"es.pitch": 0.1})``)."""
+        groups = {}
+        for name, value in values.items():
+            groups.setdefault(self.vars[name].type, ([], []))
+            groups[self.vars[name].type][0].append(self.vr[name])
+            groups[self.vars[name].type][1].append(value)
+        for kind, (vrs, vals) in groups.items():
+            if kind == "Real":
+                self.slave.setReal(vrs, [float(v) for v in vals])
+            elif kind in ("Integer", "Enumeration"):
+                self.slave.setInteger(vrs, [int(v) for v in vals])
+            elif kind == "Boolean":
+                self.slave.setBoolean(vrs, [bool(v) for v in vals])
+            else:
+                self.slave.setString(vrs, [str(v) for v in vals])
+
+    def get(self, *names):
+        """Values of the named variables, in order, each of its own type."""
+        out = {}
+        for kind, getter in (("Real", self.slave.getReal), ("Integer", self.slave.getInteger),
+                             ("Boolean", self.slave.getBoolean), ("String", self.slave.getString)):
+            wanted = [n for n in names if self.vars[n].type == kind]
+            if wanted:
+                out.update(zip(wanted, getter([self.vr[n] for n in wanted])))
+        return [out[n] for n in names]
+
+    def step(self, t, dt):
+        self.slave.doStep(currentCommunicationPoint=t, communicationStepSize=dt)
+
+    def close(self):
+        self.slave.terminate()
+        self.slave.freeInstance()

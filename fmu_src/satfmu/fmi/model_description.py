@@ -1,0 +1,92 @@
+"""Finish the modelDescription that pythonfmu 0.7.0 leaves bare.
+
+pythonfmu writes no units, no output dependencies and no InitialUnknowns, stamps
+the build time and a random GUID. ``finish`` adds UnitDefinitions (BaseUnit and
+DisplayUnits), ``unit``/``displayUnit`` on every Real, Outputs with dependencies,
+InitialUnknowns, and replaces the GUID with one derived from the content, so that
+rebuilding unchanged sources gives the same modelDescription.
+"""
+import hashlib
+import uuid
+import xml.etree.ElementTree as ET
+from xml.dom.minidom import parseString
+
+from .units import DEFAULT_DISPLAY, UNITS
+
+# Child order of fmiModelDescription in the FMI 2.0 schema.
+_ORDER = ["ModelExchange", "CoSimulation", "UnitDefinitions", "TypeDefinitions", "LogCategories",
+          "DefaultExperiment", "VendorAnnotations", "ModelVariables", "ModelStructure"]
+
+
+def _unit_definitions(units):
+    node = ET.Element("UnitDefinitions")
+    for name in sorted(units):
+        exponents, displays = UNITS[name]
+        unit = ET.SubElement(node, "Unit", name=name)
+        ET.SubElement(unit, "BaseUnit", {k: str(v) for k, v in exponents.items()})
+        for display, factor in displays:
+            ET.SubElement(unit, "DisplayUnit", name=display, factor=repr(factor))
+    return node
+
+
+def finish(xml_bytes, meta, capabilities, content_digest=b""):
+    """Return the finished modelDescription (bytes).
+
+    Parameters
+    ----------
+    xml_bytes : bytes, pythonfmu's modelDescription.xml.
+    meta : dict name -> {"unit": str or None, "depends": None, () or list of input names}.
+    capabilities : dict of CoSimulation attributes to set (e.g. canGetAndSetFMUstate).
+    content_digest : bytes hashed into the GUID with the description (e.g. the sources).
+    """
+    root = ET.fromstring(xml_bytes)
+    root.attrib.pop("generationDateAndTime", None)
+    cosim = root.find("CoSimulation")
+    for key, value in capabilities.items():
+        cosim.set(key, str(value).lower())
+
+    variables = root.find("ModelVariables").findall("ScalarVariable")
+    index = {v.get("name"): i + 1 for i, v in enumerate(variables)}
+    inputs = [v.get("name") for v in variables if v.get("causality") == "input"]
+    used = set()
+    for v in variables:
+        unit = meta[v.get("name")]["unit"]
+        real = v.find("Real")
+        if real is not None:
+            real.set("unit", unit)
+            used.add(unit)
+            if unit in DEFAULT_DISPLAY:
+                real.set("displayUnit", DEFAULT_DISPLAY[unit])
+
+    structure = root.find("ModelStructure")
+    for child in list(structure):
+        structure.remove(child)
+    outputs = ET.SubElement(structure, "Outputs")
+    initial = ET.SubElement(structure, "InitialUnknowns")
+    for v in variables:
+        if v.get("causality") != "output":
+            continue
+        depends = meta[v.get("name")]["depends"]
+        depends = inputs if depends is None else depends
+        deps = " ".join(str(index[n]) for n in depends)
+        ET.SubElement(outputs, "Unknown", index=str(index[v.get("name")]), dependencies=deps)
+        # No dependencies attribute: the initial value may depend on every known
+        # (inputs and parameters), which is the truth for these models.
+        ET.SubElement(initial, "Unknown", index=str(index[v.get("name")]))
+    if not len(outputs):
+        structure.remove(outputs)
+    if not len(initial):
+        structure.remove(initial)
+
+    if used:
+        root.append(_unit_definitions(used))
+    root[:] = sorted(root, key=lambda e: _ORDER.index(e.tag))
+
+    for elem in root.iter():  # drop pythonfmu's indentation before re-indenting
+        if elem.text is not None and not elem.text.strip():
+            elem.text = None
+        elem.tail = None
+    root.set("guid", "")
+    digest = hashlib.sha256(ET.tostring(root) + content_digest).hexdigest()
+    root.set("guid", "{%s}" % uuid.UUID(digest[:32]))
+    return parseString(ET.tostring(root, "utf-8")).toprettyxml(indent="  ", encoding="UTF-8")

@@ -1,0 +1,184 @@
+"""The framework every satfmu FMU script builds on.
+
+pythonfmu's loader finds the model class with the regular expression
+``class (\\w+)(Fmi2Slave):`` in the slave script, so the framework base keeps the
+name ``Fmi2Slave``; a script writes ``from satfmu.fmi.slave import Fmi2Slave``.
+
+What the framework owns, so that each model only fills a few hooks:
+
+- variable declaration with unit, description and output dependencies (``meta``,
+  read by the build to finish the modelDescription);
+- direct feedthrough: setting an input marks the outputs stale; the next get
+  recomputes them once (``update`` hook), so the outputs at time t reflect the
+  inputs at time t;
+- the FMI call sequence: a step before initialisation, or with a non-positive or
+  non-finite size, is refused (doStep returns fmi2Discard) with a logged message;
+- no Python exception reaches pythonfmu from ``update``: pythonfmu turns any
+  exception into fmi2Fatal and the host's simulation dies. Unexpected errors are
+  logged as fmi2Error messages and the step is refused (fmi2Discard) instead;
+- FMU state: every declared variable plus the attributes named in
+  ``state_attributes`` (JSON-serialisable), so get/set/serialize state restores
+  everything that determines future outputs.
+"""
+import math
+
+import pythonfmu
+from pythonfmu import Boolean, Fmi2Causality, Fmi2Variability, Integer, Real, String
+from pythonfmu.enums import Fmi2Initial, Fmi2Status
+
+INPUT, OUTPUT, PARAMETER = Fmi2Causality.input, Fmi2Causality.output, Fmi2Causality.parameter
+_TYPES = {float: Real, int: Integer, bool: Boolean, str: String}
+
+
+class Fmi2Slave(pythonfmu.Fmi2Slave):
+    """Base of satfmu FMUs. Hooks: ``check_parameters``, ``update``, ``advance``."""
+
+    #: Extra attributes (beyond declared variables) that belong to the FMU state.
+    state_attributes = ()
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.meta = {}          # name -> {"unit", "depends"}; read by the build
+        self._attr = {}         # value reference -> attribute name
+        self._vrs = {Real: set(), Integer: set(), Boolean: set(), String: set()}
+        self._inputs = []
+        self._dirty = True
+        self._initialized = False
+        self.time = 0.0
+
+    # -- declaration ------------------------------------------------------------
+    def declare(self, name, start, causality, description, unit=None, depends=None,
+                variability=None):
+        """Declare one FMU variable, stored in attribute ``name`` with dots -> '_'.
+
+        ``start`` fixes the type (float Real, int Integer, bool Boolean, str String).
+        ``depends`` (outputs only) names the inputs the output depends on directly;
+        None means all inputs, () none (it depends on time and parameters only).
+        """
+        cls = _TYPES[type(start)]
+        attr = name.replace(".", "_")
+        setattr(self, attr, start)
+        if variability is None:
+            if causality == PARAMETER:
+                variability = Fmi2Variability.fixed
+            else:
+                variability = Fmi2Variability.continuous if cls is Real else Fmi2Variability.discrete
+        initial = {PARAMETER: Fmi2Initial.exact, OUTPUT: Fmi2Initial.calculated}.get(causality)
+        setter = None if causality == OUTPUT else (lambda v, a=attr: setattr(self, a, v))
+        var = cls(name, causality=causality, description=description, variability=variability,
+                  initial=initial, getter=lambda a=attr: getattr(self, a), setter=setter)
+        if cls is Real and causality != OUTPUT:
+            var.start = start
+        self.register_variable(var, nested=False)
+        self._attr[var.value_reference] = attr
+        self._vrs[cls].add(var.value_reference)
+        if causality == INPUT:
+            self._inputs.append(name)
+        if cls is Real and unit is None:
+            raise ValueError(f"{name}: every Real needs a unit")
+        self.meta[name] = {"unit": unit, "depends": depends}
+        return var
+
+    # -- hooks --------------------------------------------------------------------
+    def check_parameters(self):
+        """Validate parameters at exitInitializationMode; return an error message or None."""
+        return None
+
+    def update(self):
+        """Recompute outputs from inputs, parameters and ``self.time``."""
+
+    def advance(self, t, dt):
+        """Advance internal state from t to t + dt [s] (memoryless models: nothing)."""
+
+    # -- FMI calls ----------------------------------------------------------------
+    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+        self.time = float(start_time)
+        self._dirty = True
+
+    def exit_initialization_mode(self):
+        problem = self._guard(self.check_parameters)
+        if problem:
+            self.log(problem, Fmi2Status.error)
+        self._initialized = True
+        self._dirty = True
+
+    def do_step(self, current_time, step_size):
+        if not self._initialized:
+            self.log("doStep: expected a call after exitInitializationMode, got one before",
+                     Fmi2Status.discard)
+            return False
+        if not (step_size > 0.0 and math.isfinite(step_size)):
+            self.log(f"doStep: expected a step size > 0 s, got {step_size!r}", Fmi2Status.discard)
+            return False
+        if self._guard(self.advance, current_time, step_size) is False:
+            return False
+        self.time = current_time + step_size
+        self._dirty = True
+        return True
+
+    def _guard(self, hook, *args):
+        """Call a model hook; turn an unexpected exception into a logged fmi2Error."""
+        try:
+            return hook(*args)
+        except Exception as exc:  # pythonfmu would turn it into fmi2Fatal
+            self.log(f"{type(self).__name__}.{hook.__name__}: internal error "
+                     f"{type(exc).__name__}: {exc}", Fmi2Status.error)
+            return False
+
+    def _refresh(self):
+        self._dirty = False
+        self._guard(self.update)
+
+    def _get(self, cls, vrs):
+        if self._dirty:
+            self._refresh()
+        known, attr = self._vrs[cls], self._attr
+        for vr in vrs:
+            if vr not in known:
+                raise KeyError(f"get {cls.__name__}: value reference {vr} is not a {cls.__name__} variable")
+        return [getattr(self, attr[vr]) for vr in vrs]
+
+    def _set(self, cls, vrs, values):
+        known, attr = self._vrs[cls], self._attr
+        for vr, value in zip(vrs, values):
+            if vr not in known or self.vars[vr].setter is None:
+                raise KeyError(f"set {cls.__name__}: value reference {vr} is not a settable "
+                               f"{cls.__name__} variable")
+            setattr(self, attr[vr], value)
+        self._dirty = True
+
+    def get_real(self, vrs):
+        return [float(v) for v in self._get(Real, vrs)]
+
+    def get_integer(self, vrs):
+        return [int(v) for v in self._get(Integer, vrs)]
+
+    def get_boolean(self, vrs):
+        return [bool(v) for v in self._get(Boolean, vrs)]
+
+    def get_string(self, vrs):
+        return [str(v) for v in self._get(String, vrs)]
+
+    def set_real(self, vrs, values):
+        self._set(Real, vrs, values)
+
+    def set_integer(self, vrs, values):
+        self._set(Integer, vrs, values)
+
+    def set_boolean(self, vrs, values):
+        self._set(Boolean, vrs, values)
+
+    def set_string(self, vrs, values):
+        self._set(String, vrs, values)
+
+    # -- state ----------------------------------------------------------------------
+    def _get_fmu_state(self):
+        names = list(self._attr.values()) + list(self.state_attributes)
+        state = {n: getattr(self, n) for n in names}
+        state.update(time=self.time, _initialized=self._initialized)
+        return state
+
+    def _set_fmu_state(self, state):
+        for name, value in state.items():
+            setattr(self, name, value)
+        self._dirty = True

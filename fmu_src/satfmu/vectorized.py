@@ -1,0 +1,151 @@
+"""Numpy path over N samples: the analysis twin of frames, dipole and determination.
+
+Same equations and same numbers as the scalar path (tests hold them to 1e-12), but
+no exceptions: each sample gets an ``att.status`` code (0 ok) and NaN angles where
+it is invalid, so one bad sample does not stop a Monte Carlo run.
+
+Shapes: angles (N,), vectors (N, 3), matrices (N, 3, 3).
+"""
+import numpy as np
+
+from . import determination as det
+from .errors import (ArcsinDomainError, DegenerateGeometryError, NonFiniteInputError,
+                     PitchSingularityError, ZeroFieldError)
+
+
+def dcm_from_euler321(yaw, pitch, roll):
+    """C_BO = R1(roll) R2(pitch) R3(yaw) for arrays of angles [rad] -> (N, 3, 3)."""
+    cps, sps = np.cos(yaw), np.sin(yaw)
+    cth, sth = np.cos(pitch), np.sin(pitch)
+    cph, sph = np.cos(roll), np.sin(roll)
+    C = np.empty(np.shape(yaw) + (3, 3))
+    C[..., 0, 0], C[..., 0, 1], C[..., 0, 2] = cps * cth, sps * cth, -sth
+    C[..., 1, 0] = -sps * cph + cps * sph * sth
+    C[..., 1, 1] = cps * cph + sps * sph * sth
+    C[..., 1, 2] = cth * sph
+    C[..., 2, 0] = sps * sph + cps * cph * sth
+    C[..., 2, 1] = -cps * sph + sps * cph * sth
+    C[..., 2, 2] = cth * cph
+    return C
+
+
+def euler321_from_dcm(C):
+    """(yaw, pitch, roll) [rad] of (N, 3, 3) attitude matrices."""
+    return (np.arctan2(C[..., 0, 1], C[..., 0, 0]),
+            np.arcsin(np.clip(-C[..., 0, 2], -1.0, 1.0)),
+            np.arctan2(C[..., 1, 2], C[..., 2, 2]))
+
+
+def quat_from_euler321(yaw, pitch, roll):
+    """q_BO (N, 4), scalar first, q0 >= 0 (closed form as in frames)."""
+    cy, sy = np.cos(0.5 * yaw), np.sin(0.5 * yaw)
+    cp, sp = np.cos(0.5 * pitch), np.sin(0.5 * pitch)
+    cr, sr = np.cos(0.5 * roll), np.sin(0.5 * roll)
+    q = np.stack([cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
+                  cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy], axis=-1)
+    return np.where(q[..., :1] < 0.0, -q, q)
+
+
+def paper_dipole_O(u, inc, lam):
+    """The paper's eq. 2 for arrays: u, inc [rad], lam [T] -> a_O (N, 3) [T]."""
+    si = np.sin(inc)
+    return np.stack(np.broadcast_arrays(lam * np.cos(u) * si, lam * np.cos(inc),
+                                        -2.0 * lam * np.sin(u) * si), axis=-1)
+
+
+def zenith_B(pitch, roll):
+    """Zenith in body components (N, 3)."""
+    cth = np.cos(pitch)
+    return np.stack([-np.sin(pitch), cth * np.sin(roll), cth * np.cos(roll)], axis=-1)
+
+
+def separate_yaw(b_B, a_O, pitch, roll, mode=det.YAW_MODE_ATAN2):
+    """Eq. 3 for N samples; NaN where the scalar path would raise."""
+    cth = np.cos(pitch)
+    g = a_O[:, 0] ** 2 + a_O[:, 1] ** 2
+    mu1 = b_B[:, 0] + a_O[:, 2] * np.sin(pitch)
+    mu2 = b_B[:, 2] * np.sin(roll) - b_B[:, 1] * np.cos(roll)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        den = cth * g
+        s = (mu1 * a_O[:, 1] + mu2 * a_O[:, 0] * cth) / den
+        if mode == det.YAW_MODE_PAPER:
+            return np.where(np.abs(s) <= 1.0, np.arcsin(np.clip(s, -1.0, 1.0)), np.nan)
+        c = (mu1 * a_O[:, 0] - mu2 * a_O[:, 1] * cth) / den
+        return np.arctan2(s, c)
+
+
+def _unit(v):
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def triad(v1_B, v2_B, v1_O, v2_O):
+    """TRIAD for N samples: C_BO (N, 3, 3), v1 exact (Shuster & Oh 1981)."""
+    def axes(v1, v2):
+        t1 = _unit(v1)
+        t2 = _unit(np.cross(t1, v2))
+        return np.stack([t1, t2, np.cross(t1, t2)], axis=-1)  # columns t1 t2 t3
+    return axes(v1_B, v2_B) @ np.swapaxes(axes(v1_O, v2_O), -1, -2)
+
+
+def triad_vertical(b_B, a_O, pitch, roll):
+    """TRIAD with the vertical as primary: (yaw, pitch, roll) arrays [rad]."""
+    z_O = np.broadcast_to([0.0, 0.0, 1.0], a_O.shape)
+    return euler321_from_dcm(triad(zenith_B(pitch, roll), b_B, z_O, a_O))
+
+
+def predicted_yaw_sigma(b_B, a_O, pitch, roll, sigma_B, sigma_es, algorithm="separate"):
+    """:func:`satfmu.determination.predicted_yaw_sigma` for N samples [rad]."""
+    sth, cth, sph, cph = np.sin(pitch), np.cos(pitch), np.sin(roll), np.cos(roll)
+    mu2 = b_B[:, 2] * sph - b_B[:, 1] * cph
+    w = sph * b_B[:, 1] + cph * b_B[:, 2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if algorithm == "triad":
+            P = cth * b_B[:, 0] + sth * w
+            grad_b2, dP_dth, dP_dph = 1.0, -sth * b_B[:, 0] + cth * w, -sth * mu2
+        else:
+            P = (b_B[:, 0] + a_O[:, 2] * sth) / cth
+            grad_b2, dP_dth, dP_dph = 1.0 / cth ** 2, a_O[:, 2] + P * sth / cth, 0.0
+        D = P ** 2 + mu2 ** 2
+        num = np.sqrt((P ** 2 + mu2 ** 2 * grad_b2) * sigma_B ** 2
+                      + ((mu2 * dP_dth) ** 2 + (P * w - mu2 * dP_dph) ** 2) * sigma_es ** 2)
+        return np.where(num >= det.MAX_YAW_SIGMA * D, det.MAX_YAW_SIGMA, num / D)
+
+
+def determine(pitch, roll, b_B, a_O, lam, mode=det.YAW_MODE_ATAN2, sigma_es=0.0,
+              sigma_mag=0.0, geometry_min=0.0):
+    """:func:`satfmu.determination.determine` for N samples.
+
+    Returns
+    -------
+    dict of arrays: yaw, pitch, roll, triad_yaw, triad_pitch, triad_roll (N,) [rad];
+    q (N, 4); geometry (N,); yaw_sigma, triad_yaw_sigma (N,) [rad]; status (N,) int, 0 where valid.
+    Invalid samples carry NaN in every angle.
+    """
+    pitch, roll, lam = (np.asarray(x, dtype=float) for x in (pitch, roll, lam))
+    b_B, a_O = np.asarray(b_B, dtype=float), np.asarray(a_O, dtype=float)
+    bn, an = np.linalg.norm(b_B, axis=1), np.linalg.norm(a_O, axis=1)
+    g = (a_O[:, 0] ** 2 + a_O[:, 1] ** 2) / lam ** 2
+    yaw = separate_yaw(b_B, a_O, pitch, roll, mode)
+    t_yaw, t_pitch, t_roll = triad_vertical(b_B, a_O, pitch, roll)
+    sigma = predicted_yaw_sigma(b_B, a_O, pitch, roll, sigma_mag, sigma_es, "separate")
+    t_sigma = predicted_yaw_sigma(b_B, a_O, pitch, roll, sigma_mag, sigma_es, "triad")
+
+    # Same checks, same order, as the scalar path: the first failing one names the status.
+    checks = [
+        (NonFiniteInputError, ~np.isfinite(np.column_stack([pitch, roll, b_B])).all(axis=1)),
+        (ZeroFieldError, (bn < det.MIN_FIELD) | (an < det.MIN_FIELD)),
+        (DegenerateGeometryError, g < geometry_min),
+        (PitchSingularityError, np.cos(pitch) < det.MIN_COS_PITCH),
+        (DegenerateGeometryError, g * lam ** 2 <= 1e-24 * an ** 2),
+        (ArcsinDomainError, np.isnan(yaw)),
+    ]
+    status = np.zeros(len(pitch), dtype=int)
+    for error, bad in checks:
+        status = np.where((status == 0) & bad, error.status, status)
+    ok = status == 0
+    nan = lambda x: np.where(ok, x, np.nan)
+    return dict(yaw=nan(yaw), pitch=nan(pitch), roll=nan(roll), triad_yaw=nan(t_yaw),
+                triad_pitch=nan(t_pitch), triad_roll=nan(t_roll),
+                q=np.where(ok[:, None], quat_from_euler321(yaw, pitch, roll), np.nan),
+                geometry=g, yaw_sigma=sigma, triad_yaw_sigma=t_sigma, status=status)

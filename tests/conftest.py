@@ -1,0 +1,25 @@
+"""Shared fixtures: the built FMUs (built once if models/ lacks them) and helpers."""
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+MODELS = ROOT / "models"
+SOURCES = sorted(d.name for d in (ROOT / "fmu_src").iterdir() if (d / f"{d.name}.py").is_file())
+
+
+def fmu_path(name):
+    """models/<name>.fmu, built on first use if `make fmus` has not made it."""
+    path = MODELS / f"{name}.fmu"
+    if not path.exists():
+        subprocess.run([sys.executable, str(ROOT / "build_scripts" / "build_fmus.py"),
+                        "--no-validate", name], check=True)
+    return path
+
+
+@pytest.fixture(params=SOURCES)
+def any_fmu(request):
+    """Every FMU whose source folder exists under fmu_src/ (parametrised)."""
+    return fmu_path(request.param)
