@@ -53,8 +53,8 @@ def _stage_library(tmp):
         source = ppigrf_coefficient_path()
         (staged / "data").mkdir(exist_ok=True)
         shutil.copy2(source, staged / "data" / source.name)
-    except ImportError:
-        pass
+    except (ImportError, FileNotFoundError) as exc:  # FMUs then need ppigrf at run time
+        print(f"warning: IGRF coefficients not bundled ({exc})")
     return staged
 
 

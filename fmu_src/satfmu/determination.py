@@ -14,7 +14,7 @@ from typing import NamedTuple
 
 from .errors import (ArcsinDomainError, DegenerateGeometryError, InvalidParameterError,
                      PitchSingularityError, ZeroFieldError, require_finite)
-from .frames import cross, dot, euler321_from_dcm, norm, quat_from_euler321
+from .frames import cross, dot, norm, quat_from_euler321
 
 #: Yaw modes of eq. 3: PAPER takes arcsin(sin psi) (|yaw| < 90 deg only),
 #: ATAN2 takes atan2(sin psi, cos psi) with the companion cos formula (full range).
@@ -104,9 +104,26 @@ def triad(v1_B, v2_B, v1_O, v2_O):
 
 
 def triad_vertical(b_B, a_O, pitch, roll):
-    """TRIAD with the local vertical as primary: (yaw, pitch, roll) [rad]."""
-    C_BO = triad(zenith_B(pitch, roll), b_B, (0.0, 0.0, 1.0), a_O)
-    return euler321_from_dcm(C_BO)
+    """TRIAD with the local vertical as primary: (yaw, pitch, roll) [rad].
+
+    Notes
+    -----
+    The primary vector is matched exactly, so TRIAD's pitch and roll are the Earth
+    sensor's, and its yaw is the angle of the measured field's horizontal part.
+    Rotating b_B back through roll and pitch gives the level-frame components
+    P = cos th b_x + sin th (sin phi b_y + cos phi b_z) and -mu2, which satisfy
+    P = a_x0 cos psi + a_y0 sin psi and mu2 = a_x0 sin psi - a_y0 cos psi; hence
+    yaw = atan2(P a_y0 + mu2 a_x0, P a_x0 - mu2 a_y0). Tests hold this closed form
+    to the general :func:`triad` and to scipy's ``align_vectors``.
+    """
+    sth, cth = math.sin(pitch), math.cos(pitch)
+    sph, cph = math.sin(roll), math.cos(roll)
+    P = cth * b_B[0] + sth * (sph * b_B[1] + cph * b_B[2])
+    mu2 = b_B[2] * sph - b_B[1] * cph
+    if P * P + mu2 * mu2 <= 1e-24 * dot(b_B, b_B):
+        raise DegenerateGeometryError(
+            "TRIAD: expected a measured field off the vertical, got one along it")
+    return math.atan2(P * a_O[1] + mu2 * a_O[0], P * a_O[0] - mu2 * a_O[1]), pitch, roll
 
 
 def geometry(a_O, lam):
@@ -167,11 +184,15 @@ def predicted_yaw_sigma(b_B, a_O, pitch, roll, sigma_B, sigma_es, algorithm="sep
     quadrature. At zero pitch and roll TRIAD's result is Shuster & Oh's
     sqrt(sigma_mag^2 + sigma_es^2 cos^2 gamma) / sin gamma (a test shows it).
     """
-    sth, cth = math.sin(pitch), math.cos(pitch)
-    sph, cph = math.sin(roll), math.cos(roll)
+    trig = (math.sin(pitch), math.cos(pitch), math.sin(roll), math.cos(roll))
+    return _yaw_sigma(b_B, a_O, trig, sigma_B, sigma_es, algorithm == "triad")
+
+
+def _yaw_sigma(b_B, a_O, trig, sigma_B, sigma_es, triad_mode):
+    sth, cth, sph, cph = trig
     mu2 = b_B[2] * sph - b_B[1] * cph
     w = sph * b_B[1] + cph * b_B[2]
-    if algorithm == "triad":
+    if triad_mode:
         P = cth * b_B[0] + sth * w
         grad_b2 = 1.0                       # |grad_b P|^2: a unit vector
         dP_dth, dP_dph = -sth * b_B[0] + cth * w, -sth * mu2
@@ -247,8 +268,9 @@ def determine(pitch, roll, b_B, a_O, lam, mode=YAW_MODE_ATAN2, sigma_es=0.0,
         raise DegenerateGeometryError(
             f"att.geometry: expected g >= geometry_min = {geometry_min:g}, got {g:.6g}")
     yaw = separate_yaw(b_B, a_O, pitch, roll, mode)
-    t_yaw, t_pitch, t_roll = triad_vertical(b_B, a_O, pitch, roll)
-    sigma = predicted_yaw_sigma(b_B, a_O, pitch, roll, sigma_mag, sigma_es, "separate")
-    t_sigma = predicted_yaw_sigma(b_B, a_O, pitch, roll, sigma_mag, sigma_es, "triad")
-    return Estimate(yaw, pitch, roll, t_yaw, t_pitch, t_roll,
+    t_yaw = triad_vertical(b_B, a_O, pitch, roll)[0]
+    trig = (math.sin(pitch), math.cos(pitch), math.sin(roll), math.cos(roll))
+    sigma = _yaw_sigma(b_B, a_O, trig, sigma_mag, sigma_es, False)
+    t_sigma = _yaw_sigma(b_B, a_O, trig, sigma_mag, sigma_es, True)
+    return Estimate(yaw, pitch, roll, t_yaw, pitch, roll,
                     quat_from_euler321(yaw, pitch, roll), g, sigma, t_sigma)

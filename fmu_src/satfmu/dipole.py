@@ -5,7 +5,7 @@ points north at the equator. mu_e has mu0/(4 pi) folded in [T m^3].
 """
 import math
 
-from .frames import dot, norm, orbit_angles, orbital_frame
+from .frames import dot, norm, orbital_frame
 from .errors import InvalidOrbitStateError
 
 #: Dipole moment [T m^3] of IGRF-14 at 2025.0: a^3 sqrt(g10^2 + g11^2 + h11^2),
@@ -38,10 +38,18 @@ def paper_dipole_O(u, inc, lam):
 
 
 def paper_dipole_from_state(r_N, v_N, moment=DIPOLE_MOMENT):
-    """(a_O, lam): the paper's dipole field in O [T] at ECI state (r [m], v [m/s])."""
-    u, inc, _ = orbit_angles(r_N, v_N)
+    """(a_O, lam): the paper's dipole field in O [T] at ECI state (r [m], v [m/s]).
+
+    Notes
+    -----
+    The z components (ECI) of the orbital axes are X0_z = cos u sin i,
+    Y0_z = cos i, Z0_z = sin u sin i, so eq. 2 reads lam [X0_z, Y0_z, -2 Z0_z]:
+    no angle needs computing (and the equatorial orbit, where u is undefined,
+    needs no special case).
+    """
+    C_ON = orbital_frame(r_N, v_N)  # checks the state first
     lam = dipole_scale(norm(r_N), moment)
-    return paper_dipole_O(u, inc, lam), lam
+    return (lam * C_ON[0][2], lam * C_ON[1][2], -2.0 * lam * C_ON[2][2]), lam
 
 
 def dipole_N(r_N, m_N):

@@ -65,9 +65,8 @@ class FieldModel:
 
     def field_O(self, r_N, v_N, unix_time):
         """(a_O [T], lam [T]): field in the orbital frame of (r_N, v_N) and its scale."""
+        if self._igrf is None:
+            return dipole.paper_dipole_from_state(r_N, v_N, self.moment)
         require_finite("orbit.r, orbit.v", *r_N, *v_N)
         lam = self.scale(norm(r_N), unix_time)
-        if self._igrf is None:
-            a_O, _ = dipole.paper_dipole_from_state(r_N, v_N, self.moment)
-            return a_O, lam
         return mat_vec(orbital_frame(r_N, v_N), self.field_N(r_N, v_N, unix_time)), lam

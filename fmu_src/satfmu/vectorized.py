@@ -61,53 +61,48 @@ def zenith_B(pitch, roll):
 
 def separate_yaw(b_B, a_O, pitch, roll, mode=det.YAW_MODE_ATAN2):
     """Eq. 3 for N samples; NaN where the scalar path would raise."""
-    cth = np.cos(pitch)
-    g = a_O[:, 0] ** 2 + a_O[:, 1] ** 2
-    mu1 = b_B[:, 0] + a_O[:, 2] * np.sin(pitch)
-    mu2 = b_B[:, 2] * np.sin(roll) - b_B[:, 1] * np.cos(roll)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        den = cth * g
-        s = (mu1 * a_O[:, 1] + mu2 * a_O[:, 0] * cth) / den
-        if mode == det.YAW_MODE_PAPER:
-            return np.where(np.abs(s) <= 1.0, np.arcsin(np.clip(s, -1.0, 1.0)), np.nan)
-        c = (mu1 * a_O[:, 0] - mu2 * a_O[:, 1] * cth) / den
-        return np.arctan2(s, c)
+    return _solve(b_B, a_O, np.sin(pitch), np.cos(pitch), np.sin(roll), np.cos(roll), mode)[0]
 
 
-def _unit(v):
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return v / np.linalg.norm(v, axis=-1, keepdims=True)
+def triad_vertical(b_B, a_O, pitch, roll):
+    """TRIAD with the vertical as primary (closed form): (yaw, pitch, roll) arrays [rad]."""
+    yaw = _solve(b_B, a_O, np.sin(pitch), np.cos(pitch), np.sin(roll), np.cos(roll))[1]
+    return yaw, np.asarray(pitch, dtype=float), np.asarray(roll, dtype=float)
 
 
 def triad(v1_B, v2_B, v1_O, v2_O):
-    """TRIAD for N samples: C_BO (N, 3, 3), v1 exact (Shuster & Oh 1981)."""
+    """General TRIAD for N samples: C_BO (N, 3, 3), v1 exact (Shuster & Oh 1981)."""
     def axes(v1, v2):
-        t1 = _unit(v1)
-        t2 = _unit(np.cross(t1, v2))
+        t1 = v1 / np.linalg.norm(v1, axis=-1, keepdims=True)
+        t2 = np.cross(t1, v2)
+        t2 /= np.linalg.norm(t2, axis=-1, keepdims=True)
         return np.stack([t1, t2, np.cross(t1, t2)], axis=-1)  # columns t1 t2 t3
     return axes(v1_B, v2_B) @ np.swapaxes(axes(v1_O, v2_O), -1, -2)
 
 
-def triad_vertical(b_B, a_O, pitch, roll):
-    """TRIAD with the vertical as primary: (yaw, pitch, roll) arrays [rad]."""
-    z_O = np.broadcast_to([0.0, 0.0, 1.0], a_O.shape)
-    return euler321_from_dcm(triad(zenith_B(pitch, roll), b_B, z_O, a_O))
-
-
-def predicted_yaw_sigma(b_B, a_O, pitch, roll, sigma_B, sigma_es, algorithm="separate"):
-    """:func:`satfmu.determination.predicted_yaw_sigma` for N samples [rad]."""
-    sth, cth, sph, cph = np.sin(pitch), np.cos(pitch), np.sin(roll), np.cos(roll)
-    mu2 = b_B[:, 2] * sph - b_B[:, 1] * cph
-    w = sph * b_B[:, 1] + cph * b_B[:, 2]
+def _solve(b_B, a_O, sth, cth, sph, cph, mode=det.YAW_MODE_ATAN2):
+    """Separate-yaw and TRIAD yaw, and the pieces the sigma needs (see determination)."""
+    bx, by, bz = b_B[:, 0], b_B[:, 1], b_B[:, 2]
+    ax, ay, az = a_O[:, 0], a_O[:, 1], a_O[:, 2]
+    mu2 = bz * sph - by * cph
+    w = sph * by + cph * bz
+    P_triad = cth * bx + sth * w
     with np.errstate(divide="ignore", invalid="ignore"):
-        if algorithm == "triad":
-            P = cth * b_B[:, 0] + sth * w
-            grad_b2, dP_dth, dP_dph = 1.0, -sth * b_B[:, 0] + cth * w, -sth * mu2
+        P_sep = (bx + az * sth) / cth       # = mu1 / cos th
+        g = ax * ax + ay * ay
+        s = (P_sep * ay + mu2 * ax) / g
+        if mode == det.YAW_MODE_PAPER:
+            yaw = np.where(np.abs(s) <= 1.0, np.arcsin(np.clip(s, -1.0, 1.0)), np.nan)
         else:
-            P = (b_B[:, 0] + a_O[:, 2] * sth) / cth
-            grad_b2, dP_dth, dP_dph = 1.0 / cth ** 2, a_O[:, 2] + P * sth / cth, 0.0
-        D = P ** 2 + mu2 ** 2
-        num = np.sqrt((P ** 2 + mu2 ** 2 * grad_b2) * sigma_B ** 2
+            yaw = np.arctan2(s, (P_sep * ax - mu2 * ay) / g)
+    t_yaw = np.arctan2(P_triad * ay + mu2 * ax, P_triad * ax - mu2 * ay)
+    return yaw, t_yaw, mu2, w, P_sep, P_triad
+
+
+def _yaw_sigma(P, mu2, w, grad_b2, dP_dth, dP_dph, sigma_B, sigma_es):
+    with np.errstate(divide="ignore", invalid="ignore"):
+        D = P * P + mu2 * mu2
+        num = np.sqrt((P * P + mu2 * mu2 * grad_b2) * sigma_B ** 2
                       + ((mu2 * dP_dth) ** 2 + (P * w - mu2 * dP_dph) ** 2) * sigma_es ** 2)
         return np.where(num >= det.MAX_YAW_SIGMA * D, det.MAX_YAW_SIGMA, num / D)
 
@@ -119,33 +114,40 @@ def determine(pitch, roll, b_B, a_O, lam, mode=det.YAW_MODE_ATAN2, sigma_es=0.0,
     Returns
     -------
     dict of arrays: yaw, pitch, roll, triad_yaw, triad_pitch, triad_roll (N,) [rad];
-    q (N, 4); geometry (N,); yaw_sigma, triad_yaw_sigma (N,) [rad]; status (N,) int, 0 where valid.
-    Invalid samples carry NaN in every angle.
+    q (N, 4); geometry (N,); yaw_sigma, triad_yaw_sigma (N,) [rad]; status (N,) int,
+    0 where valid. Invalid samples carry NaN in every angle.
     """
     pitch, roll, lam = (np.asarray(x, dtype=float) for x in (pitch, roll, lam))
     b_B, a_O = np.asarray(b_B, dtype=float), np.asarray(a_O, dtype=float)
-    bn, an = np.linalg.norm(b_B, axis=1), np.linalg.norm(a_O, axis=1)
-    g = (a_O[:, 0] ** 2 + a_O[:, 1] ** 2) / lam ** 2
-    yaw = separate_yaw(b_B, a_O, pitch, roll, mode)
-    t_yaw, t_pitch, t_roll = triad_vertical(b_B, a_O, pitch, roll)
-    sigma = predicted_yaw_sigma(b_B, a_O, pitch, roll, sigma_mag, sigma_es, "separate")
-    t_sigma = predicted_yaw_sigma(b_B, a_O, pitch, roll, sigma_mag, sigma_es, "triad")
+    sth, cth, sph, cph = np.sin(pitch), np.cos(pitch), np.sin(roll), np.cos(roll)
+    yaw, t_yaw, mu2, w, P_sep, P_triad = _solve(b_B, a_O, sth, cth, sph, cph, mode)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        sigma = _yaw_sigma(P_sep, mu2, w, 1.0 / cth ** 2, a_O[:, 2] + P_sep * sth / cth, 0.0,
+                           sigma_mag, sigma_es)
+    t_sigma = _yaw_sigma(P_triad, mu2, w, 1.0, -sth * b_B[:, 0] + cth * w, -sth * mu2,
+                         sigma_mag, sigma_es)
+    bn2 = np.einsum("ij,ij->i", b_B, b_B)
+    an2 = np.einsum("ij,ij->i", a_O, a_O)
+    g_raw = a_O[:, 0] ** 2 + a_O[:, 1] ** 2
+    g = g_raw / lam ** 2
 
-    # Same checks, same order, as the scalar path: the first failing one names the status.
+    # The scalar path's checks in its order: the first failing one names the status.
+    finite = np.isfinite(pitch) & np.isfinite(roll) & np.isfinite(b_B).all(axis=1)
     checks = [
-        (NonFiniteInputError, ~np.isfinite(np.column_stack([pitch, roll, b_B])).all(axis=1)),
-        (ZeroFieldError, (bn < det.MIN_FIELD) | (an < det.MIN_FIELD)),
+        (NonFiniteInputError, ~finite),
+        (ZeroFieldError, (bn2 < det.MIN_FIELD ** 2) | (an2 < det.MIN_FIELD ** 2)),
         (DegenerateGeometryError, g < geometry_min),
-        (PitchSingularityError, np.cos(pitch) < det.MIN_COS_PITCH),
-        (DegenerateGeometryError, g * lam ** 2 <= 1e-24 * an ** 2),
+        (PitchSingularityError, cth < det.MIN_COS_PITCH),
+        (DegenerateGeometryError, g_raw <= 1e-24 * an2),
         (ArcsinDomainError, np.isnan(yaw)),
+        (DegenerateGeometryError, P_triad ** 2 + mu2 ** 2 <= 1e-24 * bn2),
     ]
     status = np.zeros(len(pitch), dtype=int)
     for error, bad in checks:
-        status = np.where((status == 0) & bad, error.status, status)
+        status[(status == 0) & bad] = error.status
     ok = status == 0
     nan = lambda x: np.where(ok, x, np.nan)
     return dict(yaw=nan(yaw), pitch=nan(pitch), roll=nan(roll), triad_yaw=nan(t_yaw),
-                triad_pitch=nan(t_pitch), triad_roll=nan(t_roll),
+                triad_pitch=nan(pitch), triad_roll=nan(roll),
                 q=np.where(ok[:, None], quat_from_euler321(yaw, pitch, roll), np.nan),
                 geometry=g, yaw_sigma=sigma, triad_yaw_sigma=t_sigma, status=status)

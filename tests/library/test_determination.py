@@ -158,3 +158,21 @@ def test_bad_input_raises_specific_error(kwargs, error, match):
 def test_bad_parameters_raise(args):
     with pytest.raises(InvalidParameterError, match="expected"):
         det.check_parameters(*args)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.floats(0, 2 * math.pi), st.floats(0, math.pi), st.floats(-math.pi, math.pi),
+       st.floats(-1.3, 1.3), st.floats(-math.pi, math.pi), st.integers(0, 2 ** 31))
+def test_property_closed_form_triad_equals_general_triad(u, inc, yaw, pitch, roll, seed):
+    """The level-frame closed form against the textbook construction t1, t2, t3."""
+    a_O = dipole.paper_dipole_O(u, inc, LAM)
+    assume(det.geometry(a_O, LAM) > 1e-3)
+    noise = np.random.default_rng(seed).normal(0, 3e-7, 3)
+    b_B = tuple(np.array(F.mat_vec(F.dcm_from_euler321(yaw, pitch, roll), a_O)) + noise)
+    C_BO = det.triad(det.zenith_B(pitch, roll), b_B, (0.0, 0.0, 1.0), a_O)
+    expected = F.euler321_from_dcm(C_BO)
+    got = det.triad_vertical(b_B, a_O, pitch, roll)
+    np.testing.assert_allclose(np.angle(np.exp(1j * (np.array(got) - expected))), 0, atol=1e-9)
+    C_vec = V.triad(np.array([det.zenith_B(pitch, roll)]), np.array([b_B]),
+                    np.array([[0.0, 0.0, 1.0]]), np.array([a_O]))
+    np.testing.assert_allclose(C_vec[0], C_BO, atol=1e-12)

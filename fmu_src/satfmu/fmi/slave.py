@@ -40,7 +40,8 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
         super().__init__(**kwargs)
         self.meta = {}          # name -> {"unit", "depends"}; read by the build
         self._attr = {}         # value reference -> attribute name
-        self._vrs = {Real: set(), Integer: set(), Boolean: set(), String: set()}
+        self._readable = {Real: {}, Integer: {}, Boolean: {}, String: {}}  # per type: vr -> attr
+        self._writable = {Real: {}, Integer: {}, Boolean: {}, String: {}}
         self._inputs = []
         self._dirty = True
         self._initialized = False
@@ -71,7 +72,9 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
             var.start = start
         self.register_variable(var, nested=False)
         self._attr[var.value_reference] = attr
-        self._vrs[cls].add(var.value_reference)
+        self._readable[cls][var.value_reference] = attr
+        if setter is not None:
+            self._writable[cls][var.value_reference] = attr
         if causality == INPUT:
             self._inputs.append(name)
         if cls is Real and unit is None:
@@ -132,29 +135,33 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
     def _get(self, cls, vrs):
         if self._dirty:
             self._refresh()
-        known, attr = self._vrs[cls], self._attr
-        for vr in vrs:
-            if vr not in known:
-                raise KeyError(f"get {cls.__name__}: value reference {vr} is not a {cls.__name__} variable")
-        return [getattr(self, attr[vr]) for vr in vrs]
+        attr = self._readable[cls]
+        try:
+            return [getattr(self, attr[vr]) for vr in vrs]
+        except KeyError as exc:  # pythonfmu turns this into fmi2Fatal: say why first
+            raise KeyError(f"get{cls.__name__}: value reference {exc} is not a "
+                           f"{cls.__name__} variable of {self.modelName}") from None
 
     def _set(self, cls, vrs, values):
-        known, attr = self._vrs[cls], self._attr
-        for vr, value in zip(vrs, values):
-            if vr not in known or self.vars[vr].setter is None:
-                raise KeyError(f"set {cls.__name__}: value reference {vr} is not a settable "
-                               f"{cls.__name__} variable")
-            setattr(self, attr[vr], value)
+        attr = self._writable[cls]
+        try:
+            for vr, value in zip(vrs, values):
+                setattr(self, attr[vr], value)
+        except KeyError as exc:
+            raise KeyError(f"set{cls.__name__}: value reference {exc} is not a settable "
+                           f"{cls.__name__} variable of {self.modelName}") from None
         self._dirty = True
 
+    # The C side converts with PyFloat_AsDouble / PyLong_AsLong / PyObject_IsTrue,
+    # so values need no conversion here; this is the hot path of every exchange.
     def get_real(self, vrs):
-        return [float(v) for v in self._get(Real, vrs)]
+        return self._get(Real, vrs)
 
     def get_integer(self, vrs):
-        return [int(v) for v in self._get(Integer, vrs)]
+        return self._get(Integer, vrs)
 
     def get_boolean(self, vrs):
-        return [bool(v) for v in self._get(Boolean, vrs)]
+        return self._get(Boolean, vrs)
 
     def get_string(self, vrs):
         return [str(v) for v in self._get(String, vrs)]
