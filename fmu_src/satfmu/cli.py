@@ -3,6 +3,8 @@
     satfmu build [MODEL ...]          build FMUs from fmu_src/ into models/ (source checkout)
     satfmu validate FMU [FMU ...]     fmpy validate + fmutool -check; exit 1 on any problem
     satfmu info FMU [--markdown]      print the FMU's interface
+    satfmu run SSD --stop-time T --step H [--set C.p=v ...] [--variant NAME] [--record C.v ...]
+               [--algorithm gauss-seidel|jacobi] [--out results.csv]
 """
 import argparse
 import importlib.util
@@ -41,6 +43,30 @@ def _info(args):
     return 0
 
 
+def _run(args):
+    from .fmi.master import System, SystemStructureError
+    params = {}
+    for item in args.set:
+        key, sep, value = item.partition("=")
+        if not sep:
+            sys.exit(f"satfmu run: --set expects Component.parameter=value, got {item!r}")
+        params[key] = value
+    try:
+        system = System.load(args.ssd, fmu_dir=args.fmu_dir, variants=args.variant,
+                             parameters=params, algorithm=args.algorithm)
+    except SystemStructureError as exc:
+        sys.exit(str(exc))
+    record = args.record or [f"{n.name}.{v}" for n in system.nodes.values()
+                             for v, var in n.vars.items() if var.causality == "output"]
+    try:
+        rows = system.run(args.stop_time, args.step, record=record, algorithm=args.algorithm,
+                          output=args.out)
+    finally:
+        system.close()
+    print(f"{len(rows)} rows x {len(record)} variables" + (f" -> {args.out}" if args.out else ""))
+    return 0
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="satfmu", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -55,6 +81,17 @@ def main(argv=None):
     p.add_argument("fmu")
     p.add_argument("--markdown", action="store_true", help="as a Markdown table")
     p.set_defaults(func=_info)
+    p = sub.add_parser("run", help="co-simulate a system file (SSD/SSP)")
+    p.add_argument("ssd")
+    p.add_argument("--stop-time", type=float, required=True, help="[s]")
+    p.add_argument("--step", type=float, required=True, help="communication step [s]")
+    p.add_argument("--set", action="append", default=[], metavar="C.p=v", help="parameter value")
+    p.add_argument("--variant", action="append", default=[], help="parameter set (models/variants/NAME.ssv)")
+    p.add_argument("--record", nargs="*", help="outputs to record (default: all)")
+    p.add_argument("--algorithm", default="gauss-seidel", choices=["gauss-seidel", "jacobi"])
+    p.add_argument("--fmu-dir", help="folder of the FMUs (default: the SSD's folder)")
+    p.add_argument("--out", help="CSV file")
+    p.set_defaults(func=_run)
     args = parser.parse_args(argv)
     return args.func(args)
 
