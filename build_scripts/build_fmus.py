@@ -98,11 +98,13 @@ def build_one(folder, out):
     return target
 
 
-def readme_with_tables(text, models):
-    """README text with each FMU's interface table regenerated between its markers."""
+def readme_with_tables(text, models, tag="interface:{name}"):
+    """Text with each FMU's interface table regenerated between its markers
+    ``<!-- TAG -->`` and ``<!-- /TAG -->`` (TAG formatted with the FMU's name)."""
     from satfmu.fmi.interface import markdown_table
     for name, path in models.items():
-        marker = re.compile(rf"(<!-- interface:{name} -->\n).*?(<!-- /interface:{name} -->)", re.S)
+        t = re.escape(tag.format(name=name))
+        marker = re.compile(rf"(<!-- {t} -->\n).*?(<!-- /{t} -->)", re.S)
         text = marker.sub(lambda m: m.group(1) + markdown_table(path) + "\n" + m.group(2), text)
     return text
 
@@ -127,6 +129,9 @@ def main(argv=None):
     if args.update_readme:
         readme = ROOT / "README.md"
         readme.write_text(readme_with_tables(readme.read_text(), built))
+        for name, path in built.items():
+            own = SRC / name / "readme.md"
+            own.write_text(readme_with_tables(own.read_text(), {name: path}, tag="interface"))
     return 1 if failed else 0
 
 

@@ -1,11 +1,21 @@
-"""The main job (`make demo`): run the examples on the built FMUs and summarise."""
-import own_loop
+"""The main job (`make demo`): the paper's figures and a realistic day, as FMU co-simulations.
+
+Writes results/paper/*.png|csv, results/realistic_day/*.png|csv and results/summary.txt.
+"""
+from pathlib import Path
+
+import paper_figures
+import realistic_day
+
+ROOT = Path(__file__).resolve().parents[1]
 
 if __name__ == "__main__":
-    rows = own_loop.run()
-    print("AttitudeDetermination FMU in a plain fmpy loop, one 51.6 deg orbit, 5 % x scale error:")
-    print(f"{'t [s]':>8} {'u [deg]':>8} {'sep-yaw err [deg]':>18} {'TRIAD err [deg]':>16}")
-    for t, u, e_sep, e_triad in rows[::8]:
-        print(f"{t:8.0f} {u:8.1f} {e_sep:18.4f} {e_triad:16.4f}")
-    print(f"max |error|: separate-yaw {max(abs(r[2]) for r in rows):.4f} deg, "
-          f"TRIAD {max(abs(r[3]) for r in rows):.4f} deg")
+    lines = ["The paper's Figs. 2 and 3 (truth 5/3/4 deg, 5 % scale factor on magnetometer x or y):"]
+    lines += paper_figures.summary(paper_figures.run())
+    lines += ["", "A realistic day (97.5 deg orbit, 10 s steps):"]
+    lines += realistic_day.summary(realistic_day.run())
+    text = "\n".join(lines)
+    print(text)
+    (ROOT / "results").mkdir(exist_ok=True)
+    (ROOT / "results" / "summary.txt").write_text(text + "\n")
+    print(f"\nplots, CSV and this summary in {ROOT / 'results'}")

@@ -15,8 +15,9 @@ STATUS_TEXT = {
     0: "ok", 1: "Earth sensor invalid (es.valid false)", 2: "magnetometer invalid (mag.valid false)",
     3: "non-finite input", 4: "pitch at or beyond +-90 deg", 5: "zero field",
     6: "degenerate geometry (field near the vertical)", 7: "invalid orbit state",
-    8: "invalid parameter", 9: "paper-mode arcsin out of range",
+    8: "invalid parameter", 9: "paper-mode arcsin out of range", 99: "internal error",
 }
+STATUS_INTERNAL_ERROR = 99
 
 
 class AttitudeDetermination(Fmi2Slave):
@@ -61,7 +62,7 @@ class AttitudeDetermination(Fmi2Slave):
           "the last valid solution")
         d("att.status", 0, OUTPUT, "0 ok; 1 es invalid; 2 mag invalid; 3 non-finite input; "
           "4 |pitch| >= 90 deg; 5 zero field; 6 degenerate geometry; 7 invalid orbit state; "
-          "8 invalid parameter; 9 paper-mode arcsin out of range")
+          "8 invalid parameter; 9 paper-mode arcsin out of range; 99 internal error (logged)")
 
         d("yaw_mode", det.YAW_MODE_ATAN2, PARAMETER, "yaw from eq. 3: 1 paper (arcsin, "
           "|yaw| < 90 deg), 2 atan2 (full range)")
@@ -95,6 +96,10 @@ class AttitudeDetermination(Fmi2Slave):
             return str(exc)
 
     def update(self):
+        previous = self.att_status
+        # Should anything below raise unexpectedly (the framework logs it), the outputs
+        # say so: status 99, not valid.
+        self.att_status, self.att_valid = STATUS_INTERNAL_ERROR, False
         status, message = STATUS_OK, None
         if self._model_error is not None or self._field is None:
             status, message = 8, self._model_error or "parameters not checked yet"
@@ -115,7 +120,7 @@ class AttitudeDetermination(Fmi2Slave):
                 self.att_yaw_sigma, self.triad_yaw_sigma = est.yaw_sigma, est.triad_yaw_sigma
             except SatfmuError as exc:
                 status, message = exc.status, str(exc)
-        if status != STATUS_OK and status != self.att_status:
+        if status != STATUS_OK and status != previous:
             self.log(f"t = {self.time:g} s: solution invalid ({STATUS_TEXT[status]}): "
                      f"{message or STATUS_TEXT[status]}", Fmi2Status.warning)
         (self.att_yaw, self.att_pitch, self.att_roll, self.triad_yaw, self.triad_pitch,

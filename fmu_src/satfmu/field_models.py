@@ -55,7 +55,8 @@ class FieldModel:
         if self._igrf is None:
             return dipole.dipole_scale(radius, self.moment)
         from .igrf import decimal_year
-        return dipole.dipole_scale(radius, self._igrf.dipole_moment(decimal_year(unix_time)))
+        moment, _axis = self._igrf.dipole_moment(decimal_year(unix_time))
+        return dipole.dipole_scale(radius, moment)
 
     def field_N(self, r_N, v_N, unix_time):
         """Field in ECI components [T] at position r_N [m], time unix_time [s]."""

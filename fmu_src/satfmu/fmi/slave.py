@@ -18,8 +18,14 @@ What the framework owns, so that each model only fills a few hooks:
   logged as fmi2Error messages and the step is refused (fmi2Discard) instead;
 - FMU state: every declared variable plus the attributes named in
   ``state_attributes`` (JSON-serialisable), so get/set/serialize state restores
-  everything that determines future outputs.
+  everything that determines future outputs. The state is a deep copy (a snapshot,
+  not references to live lists); attributes that ``check_parameters`` derives from
+  parameters are derived again when a restored state carries other parameter values
+  (e.g. a state deserialised into a fresh instance);
+- log messages reach the host verbatim: pythonfmu passes them as the printf format
+  of the FMI logger, so '%' is escaped.
 """
+import copy
 import math
 
 import pythonfmu
@@ -43,6 +49,8 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
         self._readable = {Real: {}, Integer: {}, Boolean: {}, String: {}}  # per type: vr -> attr
         self._writable = {Real: {}, Integer: {}, Boolean: {}, String: {}}
         self._inputs = []
+        self._parameters = []   # attribute names of the parameters
+        self._checked = None    # parameter values check_parameters last saw
         self._dirty = True
         self._initialized = False
         self.time = 0.0
@@ -77,6 +85,8 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
             self._writable[cls][var.value_reference] = attr
         if causality == INPUT:
             self._inputs.append(name)
+        elif causality == PARAMETER:
+            self._parameters.append(attr)
         if cls is Real and unit is None:
             raise ValueError(f"{name}: every Real needs a unit")
         self.meta[name] = {"unit": unit, "depends": depends}
@@ -99,11 +109,15 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
         self._dirty = True
 
     def exit_initialization_mode(self):
-        problem = self._guard(self.check_parameters)
+        problem = self._check_parameters()
         if problem:
             self.log(problem, Fmi2Status.error)
         self._initialized = True
         self._dirty = True
+
+    def _check_parameters(self):
+        self._checked = [getattr(self, a) for a in self._parameters]
+        return self._guard(self.check_parameters)
 
     def do_step(self, current_time, step_size):
         if not self._initialized:
@@ -118,6 +132,16 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
         self.time = current_time + step_size
         self._dirty = True
         return True
+
+    def log(self, msg, status=Fmi2Status.ok, category=None):
+        """Queue ``msg`` for the host's FMI logger, which reads it as a printf format.
+
+        pythonfmu hands the text over as the logger's ``message`` argument with no
+        arguments after it, so an unescaped '%' (e.g. from a user's epoch string)
+        makes every conforming host (fmpy, a C host) read missing arguments: garbage
+        text or a segmentation fault. '%%' prints as '%'.
+        """
+        super().log(str(msg).replace("%", "%%"), status, category)
 
     def _guard(self, hook, *args):
         """Call a model hook; turn an unexpected exception into a logged fmi2Error."""
@@ -179,13 +203,20 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
         self._set(String, vrs, values)
 
     # -- state ----------------------------------------------------------------------
+    # pythonfmu keeps the returned dict as the fmi2FMUstate (no copy) and hands it back
+    # to _set_fmu_state, possibly many times: both directions copy, so later in-place
+    # changes of a list attribute can alter neither the stored state nor the restored FMU.
     def _get_fmu_state(self):
         names = list(self._attr.values()) + list(self.state_attributes)
-        state = {n: getattr(self, n) for n in names}
+        state = {n: copy.deepcopy(getattr(self, n)) for n in names}
         state.update(time=self.time, _initialized=self._initialized)
         return state
 
     def _set_fmu_state(self, state):
         for name, value in state.items():
-            setattr(self, name, value)
+            setattr(self, name, copy.deepcopy(value))
+        # What check_parameters derived (a field model, a parsed epoch) is not in the
+        # state: derive it again if the restored parameters are not the ones it saw.
+        if self._initialized and [getattr(self, a) for a in self._parameters] != self._checked:
+            self._check_parameters()
         self._dirty = True

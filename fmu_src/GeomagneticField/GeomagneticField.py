@@ -1,0 +1,76 @@
+"""GeomagneticField FMU (truth environment): the field at the satellite, in ECI and orbital frame.
+
+Thin wrapper: variables and library calls only. Equations, interface table and
+limits: readme.md beside this file.
+"""
+from satfmu.errors import InvalidParameterError, SatfmuError
+from satfmu.field_models import PAPER_DIPOLE, FieldModel, parse_epoch
+from satfmu.fmi.slave import INPUT, OUTPUT, PARAMETER, Fmi2Slave, Fmi2Status
+from satfmu.frames import mat_vec, orbital_frame
+
+
+class GeomagneticField(Fmi2Slave):
+    """Paper dipole, tilted dipole or IGRF-14 at the satellite's ECI position."""
+
+    description = ("Geomagnetic field at the satellite (truth environment): paper dipole, tilted "
+                   "dipole or IGRF-14, in ECI and in the orbital frame")
+    author = "satfmu"
+    version = "0.1.0"
+    state_attributes = ("_last", "_problem")
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        d = self.declare
+        for axis in "xyz":
+            d(f"orbit.r_{axis}", 0.0, INPUT, f"satellite position, ECI frame, {axis} axis", "m")
+        for axis in "xyz":
+            d(f"orbit.v_{axis}", 0.0, INPUT, f"satellite velocity, ECI frame, {axis} axis", "m/s")
+        for axis, name in zip("xyz", ("X0 along-track", "Y0 orbit normal", "Z0 zenith")):
+            d(f"field.B_O_{axis}", 0.0, OUTPUT, f"magnetic field, orbital frame, {name} axis", "T")
+        for axis in "xyz":
+            d(f"field.B_N_{axis}", 0.0, OUTPUT, f"magnetic field, ECI frame, {axis} axis", "T")
+        d("field.valid", False, OUTPUT, "field computed from the current inputs; when false the "
+          "field outputs hold the last valid values")
+
+        d("field_model", PAPER_DIPOLE, PARAMETER, "field model: 1 paper dipole (eq. 2, along the "
+          "spin axis), 2 tilted dipole (IGRF-14 degree 1), 3 IGRF-14")
+        d("igrf_degree", 13, PARAMETER, "truncation degree of the IGRF-14 model (1..13)")
+        d("dipole_moment", 7.7e15, PARAMETER, "dipole moment mu_e of the paper dipole "
+          "(mu0/4pi folded in)", "T.m3")
+        d("epoch", "2025-01-01T00:00:00Z", PARAMETER, "UTC date-time (ISO 8601) of FMU time 0, "
+          "for IGRF and Earth rotation")
+        self._last = [0.0] * 6
+        self._problem = None
+        self._field = None
+        self._epoch = 0.0
+
+    def check_parameters(self):
+        self._field = None
+        try:
+            self._epoch = parse_epoch(self.epoch)
+            self._field = FieldModel(self.field_model, self.dipole_moment, self.igrf_degree)
+        except SatfmuError as exc:
+            return str(exc)
+
+    def update(self):
+        if not self._initialized:  # initial values in initialisation mode: current parameters
+            self.check_parameters()
+        kind = message = None
+        try:
+            if self._field is None:
+                raise InvalidParameterError("parameters invalid (see the error logged at initialisation)")
+            r_N = (self.orbit_r_x, self.orbit_r_y, self.orbit_r_z)
+            v_N = (self.orbit_v_x, self.orbit_v_y, self.orbit_v_z)
+            C_ON = orbital_frame(r_N, v_N)  # checks the state before the field model sees it
+            b_N = self._field.field_N(r_N, v_N, self._epoch + self.time)
+            self._last = [*mat_vec(C_ON, b_N), *b_N]
+        except SatfmuError as exc:
+            kind, message = type(exc).__name__, str(exc)
+        if self._initialized:
+            if kind is not None and kind != self._problem:
+                self.log(f"t = {self.time:g} s: field invalid, holding the last value: {message}",
+                         Fmi2Status.warning)
+            self._problem = kind
+        (self.field_B_O_x, self.field_B_O_y, self.field_B_O_z,
+         self.field_B_N_x, self.field_B_N_y, self.field_B_N_z) = self._last
+        self.field_valid = kind is None

@@ -1,0 +1,82 @@
+"""Magnetometer FMU: measured field in body axes (scale, misalignment, bias, noise,
+saturation, quantisation).
+
+Thin wrapper: variables and library calls only. Equations, interface table and
+limits: readme.md beside this file.
+"""
+from satfmu.errors import InvalidParameterError, SatfmuError
+from satfmu.fmi.slave import INPUT, OUTPUT, PARAMETER, Fmi2Slave, Fmi2Status
+from satfmu.sensors import Magnetometer as Sensor
+
+AXES = "xyz"
+
+
+class Magnetometer(Fmi2Slave):
+    """Three-axis magnetometer: b = S M C_BO(truth) B_O + bias + noise, clipped, quantised."""
+
+    description = ("Three-axis magnetometer: the true field rotated into body axes with scale "
+                   "factors, misalignment, bias, reproducible white noise, saturation, quantisation")
+    author = "satfmu"
+    version = "0.1.0"
+    state_attributes = ("_last", "_problem")
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        d = self.declare
+        for axis, name in zip(AXES, ("X0 along-track", "Y0 orbit normal", "Z0 zenith")):
+            d(f"field.B_O_{axis}", 0.0, INPUT, f"true magnetic field, orbital frame, {name} axis", "T")
+        for angle in ("yaw", "pitch", "roll"):
+            d(f"truth.{angle}", 0.0, INPUT, f"true {angle}, body relative to orbital frame (3-2-1)", "rad")
+        for axis in AXES:
+            d(f"mag.B_{axis}", 0.0, OUTPUT, f"measured magnetic field, body frame, {axis} axis; held "
+              "while an input is not finite", "T")
+        d("mag.valid", False, OUTPUT, "reading usable: inputs finite and no axis saturated")
+        for axis in AXES:
+            d(f"scale_{axis}", 1.0, PARAMETER, f"scale factor of the {axis} axis", "1")
+        for axis in AXES:
+            d(f"bias_{axis}", 0.0, PARAMETER, f"constant offset of the {axis} axis", "T")
+        for axis in AXES:
+            d(f"misalignment_{axis}", 0.0, PARAMETER, f"axis misalignment angle about body {axis}: "
+              f"M = R1(mx) R2(my) R3(mz) ~ I - [m x]", "rad")
+        d("sigma", 0.0, PARAMETER, "white-noise 1-sigma per axis, >= 0", "T")
+        d("seed", 2, PARAMETER, "noise seed (noise is a function of seed and communication time)")
+        d("saturation", 1e-4, PARAMETER, "measurement range: each axis is clipped to "
+          "+-saturation, > 0", "T")
+        d("quantum", 0.0, PARAMETER, "quantisation step: each axis is rounded to a multiple of it "
+          "(0 = off), >= 0", "T")
+        self._last = [0.0, 0.0, 0.0]
+        self._problem = None
+        self._sensor = None
+
+    def check_parameters(self):
+        self._sensor = None
+        try:
+            self._sensor = Sensor(tuple(getattr(self, f"scale_{a}") for a in AXES),
+                                  tuple(getattr(self, f"bias_{a}") for a in AXES),
+                                  tuple(getattr(self, f"misalignment_{a}") for a in AXES),
+                                  self.sigma, self.seed, self.saturation, self.quantum)
+        except SatfmuError as exc:
+            return str(exc)
+
+    def update(self):
+        if not self._initialized:  # initial values in initialisation mode: current parameters
+            self.check_parameters()
+        kind = message = None
+        try:
+            if self._sensor is None:
+                raise InvalidParameterError("parameters invalid (see the error logged at initialisation)")
+            b, saturated = self._sensor.measure((self.field_B_O_x, self.field_B_O_y, self.field_B_O_z),
+                                                self.truth_yaw, self.truth_pitch, self.truth_roll,
+                                                self.time)
+            self._last = list(b)
+            if saturated:
+                kind, message = "saturated", (f"an axis is saturated (|B| >= saturation = "
+                                              f"{self.saturation:g} T): {b}")
+        except SatfmuError as exc:
+            kind, message = type(exc).__name__, str(exc)
+        if self._initialized:
+            if kind is not None and kind != self._problem:
+                self.log(f"t = {self.time:g} s: mag invalid: {message}", Fmi2Status.warning)
+            self._problem = kind
+        self.mag_B_x, self.mag_B_y, self.mag_B_z = self._last
+        self.mag_valid = kind is None

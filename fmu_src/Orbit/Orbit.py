@@ -1,0 +1,69 @@
+"""Orbit FMU: circular Keplerian orbit, analytic in time, optional J2 secular drift.
+
+Thin wrapper: variables and library calls only. Equations, interface table and
+limits: readme.md beside this file.
+"""
+import math
+
+from satfmu.errors import SatfmuError
+from satfmu.field_models import parse_epoch
+from satfmu.fmi.slave import OUTPUT, PARAMETER, Fmi2Slave
+from satfmu.orbit import CircularOrbit
+
+
+class Orbit(Fmi2Slave):
+    """ECI position and velocity of a circular orbit at every communication time."""
+
+    description = ("Circular Keplerian orbit, closed form in time (exact at every communication "
+                   "point), optional J2 secular drift of RAAN and argument of latitude")
+    author = "satfmu"
+    version = "0.1.0"
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        d = self.declare
+        for axis in "xyz":
+            d(f"orbit.r_{axis}", 0.0, OUTPUT, f"satellite position, ECI frame, {axis} axis", "m",
+              depends=())
+        for axis in "xyz":
+            d(f"orbit.v_{axis}", 0.0, OUTPUT, f"satellite velocity, ECI frame, {axis} axis", "m/s",
+              depends=())
+        d("orbit.u", 0.0, OUTPUT, "argument of latitude u (from the ascending node, ECI frame), "
+          "in [0, 2 pi)", "rad", depends=())
+        d("orbit.inclination", 0.0, OUTPUT, "orbit inclination to the ECI equator (mean element)",
+          "rad", depends=())
+        d("orbit.radius", 0.0, OUTPUT, "orbit radius (norm of the ECI position) = 6371.2 km + "
+          "altitude", "m", depends=())
+        d("orbit.valid", False, OUTPUT, "parameters valid; when false every other output is 0",
+          depends=())
+
+        d("altitude", 500e3, PARAMETER, "altitude above the 6371.2 km reference sphere (the IGRF "
+          "reference radius), > 0", "m")
+        d("inclination", math.radians(51.6), PARAMETER, "inclination to the ECI equator, 0..pi", "rad")
+        d("raan", 0.0, PARAMETER, "right ascension of the ascending node at t = 0, ECI frame", "rad")
+        d("u0", 0.0, PARAMETER, "argument of latitude at t = 0", "rad")
+        d("j2", False, PARAMETER, "add the J2 secular drift of RAAN and argument of latitude")
+        d("epoch", "2025-01-01T00:00:00Z", PARAMETER, "UTC date-time (ISO 8601) of FMU time 0, "
+          "at which the elements hold")
+        self._orbit = None
+
+    def check_parameters(self):
+        self._orbit = None
+        try:
+            parse_epoch(self.epoch)
+            self._orbit = CircularOrbit(self.altitude, self.inclination, self.raan, self.u0, self.j2)
+        except SatfmuError as exc:
+            return str(exc)
+
+    def update(self):
+        if not self._initialized:  # initial values in initialisation mode: current parameters
+            self.check_parameters()
+        if self._orbit is None:
+            r, v, u, inc, radius = (0.0,) * 3, (0.0,) * 3, 0.0, 0.0, 0.0
+        else:
+            r, v, u = self._orbit.state(self.time)
+            inc, radius = self._orbit.inclination, self._orbit.radius
+        self.orbit_r_x, self.orbit_r_y, self.orbit_r_z = r
+        self.orbit_v_x, self.orbit_v_y, self.orbit_v_z = v
+        self.orbit_u, self.orbit_inclination, self.orbit_radius = u, inc, radius
+        self.orbit_valid = self._orbit is not None

@@ -1,0 +1,93 @@
+"""The master on the satellite system: Gauss-Seidel exactness, Jacobi lag, bad SSDs."""
+import math
+import re
+
+import numpy as np
+import pytest
+
+from satfmu.fmi.master import System, SystemStructureError
+from conftest import ROOT, fmu_path
+
+SSD = ROOT / "models" / "satellite.ssd"
+MODELS = ["Orbit", "GeomagneticField", "AttitudeProfile", "EarthSensor", "Magnetometer",
+          "AttitudeDetermination"]
+
+
+@pytest.fixture(scope="module")
+def fmus():
+    return {name: fmu_path(name) for name in MODELS}
+
+
+@pytest.fixture(scope="module")
+def perfect(fmus):
+    system = System.load(SSD, parameters={"Magnetometer.scale_x": 1.0})
+    yield system
+    system.close()
+
+
+RECORD = ["Truth.truth.yaw", "Truth.truth.pitch", "Truth.truth.roll", "AD.att.yaw", "AD.att.pitch",
+          "AD.att.roll", "AD.triad.yaw", "AD.att.valid"]
+
+
+@pytest.mark.parametrize("inclination_deg", [30.0, 51.6, 97.5])
+def test_gauss_seidel_perfect_sensors_recover_attitude_every_step(perfect, inclination_deg):
+    perfect.set_parameters({"Orbit.inclination": math.radians(inclination_deg),
+                            "Truth.amplitude_yaw": math.radians(20.0), "Truth.period_yaw": 900.0})
+    rows = perfect.run(stop_time=600.0, step=1.0, record=RECORD)
+    ok = rows["AD.att.valid"].astype(bool)
+    assert ok.mean() > 0.5
+    for est, truth in (("AD.att.yaw", "Truth.truth.yaw"), ("AD.triad.yaw", "Truth.truth.yaw"),
+                       ("AD.att.pitch", "Truth.truth.pitch"), ("AD.att.roll", "Truth.truth.roll")):
+        err = np.angle(np.exp(1j * (rows[est][ok] - rows[truth][ok])))
+        assert np.abs(err).max() < 1e-9, est
+
+
+def test_jacobi_lags_gauss_seidel_by_one_step(perfect):
+    """In Jacobi mode each input takes its source's value one exchange earlier: pitch
+    goes Truth -> EarthSensor -> AD, so Jacobi's pitch at t is Gauss-Seidel's at t - 2h."""
+    perfect.set_parameters({"Orbit.inclination": math.radians(51.6),
+                            "Truth.amplitude_yaw": math.radians(20.0), "Truth.period_yaw": 900.0,
+                            "Truth.amplitude_pitch": math.radians(2.0), "Truth.period_pitch": 120.0})
+    gs = perfect.run(stop_time=300.0, step=2.0, record=RECORD)
+    jac = perfect.run(stop_time=300.0, step=2.0, record=RECORD + ["Orbit.orbit.u"], algorithm="jacobi")
+    assert not np.allclose(jac["AD.att.yaw"], gs["AD.att.yaw"], atol=1e-6)
+    # From t = 3h on every path (the longest, Orbit -> Field -> Magnetometer -> AD, has
+    # three exchanges) carries real values; before that AD holds its initial solution.
+    np.testing.assert_allclose(jac["AD.att.pitch"][3:], gs["AD.att.pitch"][1:-2], atol=1e-12)
+    assert not jac["AD.att.valid"][:3].any() and jac["AD.att.valid"][3:].all()
+    assert np.abs(jac["AD.att.pitch"][2:] - gs["AD.att.pitch"][2:]).max() > 1e-3  # a real lag
+
+
+def mutated(tmp_path, pattern, replacement, count=1):
+    text = SSD.read_text()
+    new, n = re.subn(pattern, replacement, text, count=count)
+    assert n == count, pattern
+    path = tmp_path / "broken.ssd"
+    path.write_text(new)
+    return path
+
+
+@pytest.mark.parametrize("pattern,replacement,message", [
+    (r'endElement="Field"', 'endElement="Feld"', "unknown component 'Feld'"),
+    (r'startConnector="orbit.r_x" endElement="Field" endConnector="orbit.r_x"',
+     'startConnector="orbit.r_q" endElement="Field" endConnector="orbit.r_x"', "no output 'orbit.r_q'"),
+    (r'<ssd:Connection startElement="Orbit" startConnector="orbit.v_z" endElement="AD" endConnector="orbit.v_z"/>',
+     "", "input AD.orbit.v_z is not connected"),
+    (r'startConnector="es.valid" endElement="AD" endConnector="es.valid"',
+     'startConnector="es.pitch" endElement="AD" endConnector="es.valid"', "type mismatch"),
+    (r'startConnector="orbit.v_x" endElement="Field" endConnector="orbit.v_x"',
+     'startConnector="orbit.r_x" endElement="Field" endConnector="orbit.v_x"', "unit mismatch"),
+    (r'startElement="Field" startConnector="field.B_O_x"',
+     'startElement="Magnetometer" startConnector="mag.B_x"', "algebraic loop"),
+    (r'<ssv:Parameter name="scale_x">', '<ssv:Parameter name="scale_q">', "no such parameter"),
+])
+def test_bad_system_file_gives_a_clear_message(fmus, tmp_path, pattern, replacement, message):
+    with pytest.raises(SystemStructureError, match=re.escape(message)):
+        System.load(mutated(tmp_path, pattern, replacement), fmu_dir=ROOT / "models")
+
+
+def test_bad_record_name_and_step(perfect):
+    with pytest.raises(SystemStructureError, match="no such output"):
+        perfect.run(stop_time=10.0, step=1.0, record=["AD.att.nothing"])
+    with pytest.raises(ValueError, match="multiple of step"):
+        perfect.run(stop_time=10.5, step=1.0)
