@@ -8,7 +8,7 @@ one process) and a ``readme.md``. The build finds them on disk, never from a lis
 """
 import argparse
 import hashlib
-import importlib
+import importlib.util
 import re
 import shutil
 import sys
@@ -65,10 +65,26 @@ def _stage_documentation(folder, tmp):
     text = readme.read_text() if readme.exists() else f"# {folder.name}\n"
     (docs / "readme.md").write_text(text)
     escaped = text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
-    (docs / "_main.html").write_text(
-        f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{folder.name}</title></head>"
-        f"<body><pre>{escaped}</pre></body></html>\n")
+    html = (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{folder.name}</title></head>"
+            f"<body><pre>{escaped}</pre></body></html>\n")
+    # index.html is the FMI 2.0 entry point (sec. 2.3; fmpy's cross-check looks for it),
+    # _main.html the FMI 1.0 one, which some tools still open.
+    for entry in ("index.html", "_main.html"):
+        (docs / entry).write_text(html)
     return docs
+
+
+def _slave_class(script, name):
+    """The class ``name`` of the slave script, executed afresh from its file.
+
+    Not ``importlib.import_module``: a module of that name imported before (another
+    build in this process, a test) would hand back the old class, whose units and
+    dependencies would then finish the new modelDescription.
+    """
+    spec = importlib.util.spec_from_file_location(name, script)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return getattr(module, name)
 
 
 def build_one(folder, out):
@@ -78,7 +94,7 @@ def build_one(folder, out):
         raw = FmuBuilder.build_FMU(folder / f"{name}.py", dest=Path(tmp) / "raw",
                                    project_files=[_stage_library(tmp)],
                                    documentation_folder=_stage_documentation(folder, tmp))
-        slave_class = getattr(importlib.import_module(name), name)
+        slave_class = _slave_class(folder / f"{name}.py", name)
         slave = slave_class(instance_name="build", resources=None)
         requirements = "".join(f"{r}\n" for r in getattr(slave_class, "requirements", ()))
         with zipfile.ZipFile(raw) as z:

@@ -7,7 +7,7 @@ import math
 
 from satfmu import determination as det
 from satfmu.errors import (STATUS_EARTH_SENSOR_INVALID, STATUS_MAGNETOMETER_INVALID,
-                           STATUS_OK, SatfmuError)
+                           STATUS_OK, NonFiniteInputError, SatfmuError)
 from satfmu.field_models import PAPER_DIPOLE, FieldModel, parse_epoch
 from satfmu.fmi.slave import INPUT, OUTPUT, PARAMETER, Fmi2Slave, Fmi2Status
 
@@ -18,6 +18,10 @@ STATUS_TEXT = {
     8: "invalid parameter", 9: "paper-mode arcsin out of range", 99: "internal error",
 }
 STATUS_INTERNAL_ERROR = 99
+#: Library errors that carry no att.status of their own (SatfmuError's 99, "internal
+#: error"), by class name (satfmu.igrf imports numpy; only IGRF models load it): the
+#: date epoch + t outside the IGRF-14 validity is a parameter problem.
+STATUS_OF_ERROR = {"IGRFDateError": 8}
 
 
 class AttitudeDetermination(Fmi2Slave):
@@ -27,6 +31,9 @@ class AttitudeDetermination(Fmi2Slave):
                    "magnetometer (yaw): separate-yaw algorithm and TRIAD side by side")
     author = "satfmu"
     version = "0.1.0"
+    #: Run-time packages beyond the standard library (the onboard IGRF models in
+    #: satfmu.igrf import numpy); the build writes them to resources/requirements.txt.
+    requirements = ("numpy>=1.24",)
     state_attributes = ("_last_good", "_model_error")
 
     def __init__(self, **kwargs):
@@ -101,6 +108,10 @@ class AttitudeDetermination(Fmi2Slave):
         # say so: status 99, not valid.
         self.att_status, self.att_valid = STATUS_INTERNAL_ERROR, False
         status, message = STATUS_OK, None
+        if self._field is None and self._model_error is None:
+            # Outputs read in initialisation mode (libcosim does, with inputs set) are
+            # computed from the parameters as they stand, checked here, silently.
+            self.check_parameters()
         if self._model_error is not None or self._field is None:
             status, message = 8, self._model_error or "parameters not checked yet"
         elif not self.es_valid:
@@ -113,13 +124,18 @@ class AttitudeDetermination(Fmi2Slave):
                 v_N = (self.orbit_v_x, self.orbit_v_y, self.orbit_v_z)
                 a_O, lam = self._field.field_O(r_N, v_N, self._epoch + self.time)
                 self.att_geometry = det.geometry(a_O, lam)
-                est = det.determine(self.es_pitch, self.es_roll,
-                                    (self.mag_B_x, self.mag_B_y, self.mag_B_z), a_O, lam,
+                bx, by, bz = b_B = (self.mag_B_x, self.mag_B_y, self.mag_B_z)
+                if bx * bx + by * by + bz * bz == math.inf and bx - bx == by - by == bz - bz == 0.0:
+                    # finite components whose |B|^2 overflows: the library would see a
+                    # zero unit vector and report the field along the vertical
+                    raise NonFiniteInputError(f"mag.B: expected a field whose norm is finite, "
+                                              f"got |B|^2 = inf T^2 for {b_B!r}")
+                est = det.determine(self.es_pitch, self.es_roll, b_B, a_O, lam,
                                     self.yaw_mode, self.sigma_es, self.sigma_mag, self.geometry_min)
                 self._last_good = [*est[:6], *est.q]
                 self.att_yaw_sigma, self.triad_yaw_sigma = est.yaw_sigma, est.triad_yaw_sigma
             except SatfmuError as exc:
-                status, message = exc.status, str(exc)
+                status, message = STATUS_OF_ERROR.get(type(exc).__name__, exc.status), str(exc)
         if status != STATUS_OK and status != previous:
             self.log(f"t = {self.time:g} s: solution invalid ({STATUS_TEXT[status]}): "
                      f"{message or STATUS_TEXT[status]}", Fmi2Status.warning)

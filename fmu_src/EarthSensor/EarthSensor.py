@@ -19,6 +19,9 @@ class EarthSensor(Fmi2Slave):
                    "frame with bias and reproducible white noise; valid while the Earth is in view")
     author = "satfmu"
     version = "0.1.0"
+    #: Run-time packages beyond the standard library (the noise generator in
+    #: satfmu.noise imports numpy); the build writes them to resources/requirements.txt.
+    requirements = ("numpy>=1.24",)
     state_attributes = ("_last", "_problem")
 
     def __init__(self, **kwargs):

@@ -16,6 +16,9 @@ class GeomagneticField(Fmi2Slave):
                    "dipole or IGRF-14, in ECI and in the orbital frame")
     author = "satfmu"
     version = "0.1.0"
+    #: Run-time packages beyond the standard library (the IGRF models in satfmu.igrf
+    #: import numpy); the build writes them to resources/requirements.txt.
+    requirements = ("numpy>=1.24",)
     state_attributes = ("_last", "_problem")
 
     def __init__(self, **kwargs):

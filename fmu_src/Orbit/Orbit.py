@@ -54,6 +54,9 @@ class Orbit(Fmi2Slave):
             self._orbit = CircularOrbit(self.altitude, self.inclination, self.raan, self.u0, self.j2)
         except SatfmuError as exc:
             return str(exc)
+        except OverflowError:  # the mean motion sqrt(mu / r^3): r^3 beyond the float range
+            return (f"altitude: expected an altitude whose orbit radius cubed is finite "
+                    f"(< 5e102 m), got {self.altitude!r}")
 
     def update(self):
         if not self._initialized:  # initial values in initialisation mode: current parameters

@@ -5,6 +5,8 @@
     satfmu info FMU [--markdown]      print the FMU's interface
     satfmu run SSD --stop-time T --step H [--set C.p=v ...] [--variant NAME] [--record C.v ...]
                [--algorithm gauss-seidel|jacobi] [--out results.csv]
+    satfmu montecarlo STUDY.toml [--scheduler ADDRESS|local|serial] [--workers N] [--fast]
+               [--out DIR]                    a Monte Carlo study (resumable)
 """
 import argparse
 import importlib.util
@@ -67,6 +69,25 @@ def _run(args):
     return 0
 
 
+def _montecarlo(args):
+    from .fmi.montecarlo import plot_study, run_study
+    from .study import Study
+    study = Study.load(args.study)
+    out = Path(args.out or Path("results") / study.name)
+    rows = run_study(study, out, scheduler=args.scheduler, workers=args.workers, fast=args.fast)
+    ok = [r for r in rows if r["status"] == "ok"]
+    failed = len(rows) - len(ok)
+    plots = plot_study(rows, out) if ok else []
+    print(f"{study.name}: {len(ok)} runs ok, {failed} failed -> {out / (study.name + '.csv')}")
+    for key in ("yaw_rms_deg", "triad_rms_deg", "yaw_sigma_rms_deg", "triad_sigma_rms_deg", "invalid_fraction"):
+        values = sorted(r[key] for r in ok)
+        if values:
+            print(f"  {key:<22} median {values[len(values) // 2]:.4f}  max {values[-1]:.4f}")
+    for p in plots:
+        print(f"  plot {p}")
+    return 1 if not ok else 0
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="satfmu", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -92,6 +113,14 @@ def main(argv=None):
     p.add_argument("--fmu-dir", help="folder of the FMUs (default: the SSD's folder)")
     p.add_argument("--out", help="CSV file")
     p.set_defaults(func=_run)
+    p = sub.add_parser("montecarlo", help="run a Monte Carlo study (TOML) on Dask")
+    p.add_argument("study")
+    p.add_argument("--scheduler", default="local",
+                   help="'local' (LocalCluster of worker processes), 'serial', or a scheduler address")
+    p.add_argument("--workers", type=int, default=2, help="worker processes of the local cluster")
+    p.add_argument("--fast", action="store_true", help="the vectorised library path (no FMI)")
+    p.add_argument("--out", help="output folder (default results/<study name>)")
+    p.set_defaults(func=_montecarlo)
     args = parser.parse_args(argv)
     return args.func(args)
 

@@ -151,3 +151,36 @@ def determine(pitch, roll, b_B, a_O, lam, mode=det.YAW_MODE_ATAN2, sigma_es=0.0,
                 triad_pitch=nan(pitch), triad_roll=nan(roll),
                 q=np.where(ok[:, None], quat_from_euler321(yaw, pitch, roll), np.nan),
                 geometry=g, yaw_sigma=sigma, triad_yaw_sigma=t_sigma, status=status)
+
+
+def optimal_two_vector(b_B, a_O, pitch, roll, sigma_B, sigma_es):
+    """Wahba-optimal attitude from the vertical and the field, weighted by their noise.
+
+    Parameters
+    ----------
+    b_B : (N, 3) measured field, body axes [T]; a_O : (N, 3) model field in O [T].
+    pitch, roll : (N,) Earth-sensor angles [rad]; sigma_B [T] and sigma_es [rad] > 0,
+        the white-noise 1-sigma per axis of magnetometer and Earth sensor.
+
+    Returns
+    -------
+    (yaw, pitch, roll) arrays [rad] of C_BO minimising sum_i w_i |v_i_B - C v_i_O|^2,
+    w = 1 / sigma_i^2 with sigma_i the angular noise of each unit vector
+    (sigma_es for the vertical, sigma_B / |b| for the field).
+
+    Notes
+    -----
+    Wahba's problem by SVD of B = sum w_i v_i_B v_i_O^T (Markley 1988): C = U diag(1, 1,
+    det U det V) V^T. Unlike TRIAD, neither vector is taken as exact.
+    """
+    z_B = zenith_B(pitch, roll)
+    b_n = np.linalg.norm(b_B, axis=1, keepdims=True)
+    w_es, w_mag = np.full(len(b_B), 1.0 / sigma_es ** 2), (b_n[:, 0] / sigma_B) ** 2
+    z_O = np.broadcast_to([0.0, 0.0, 1.0], a_O.shape)
+    a_u = a_O / np.linalg.norm(a_O, axis=1, keepdims=True)
+    B = (w_es[..., None, None] * z_B[:, :, None] * z_O[:, None, :]
+         + w_mag[:, None, None] * (b_B / b_n)[:, :, None] * a_u[:, None, :])
+    U, _, Vt = np.linalg.svd(B)
+    d = np.linalg.det(U) * np.linalg.det(Vt)
+    U[:, :, 2] *= d[:, None]
+    return euler321_from_dcm(U @ Vt)

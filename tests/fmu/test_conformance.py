@@ -1,10 +1,18 @@
-"""Every FMU under fmu_src/: fmpy validate and fmutool -check clean, complete metadata."""
+"""Every FMU under fmu_src/: fmpy validate and fmutool -check clean, complete metadata,
+reproducible build (same sources, same bytes; other sources, other GUID), no build-machine
+paths inside."""
+import importlib.util
+import shutil
+import sys
+import tempfile
 import xml.etree.ElementTree as ET
 import zipfile
+from pathlib import Path
 
 import pytest
 
 from satfmu.fmi.conformance import fmpy_problems, fmutool_problems
+from conftest import ROOT
 
 
 def model_description(path):
@@ -50,3 +58,89 @@ def test_no_build_machine_path_in_model_description(any_fmu):
         text = z.read("modelDescription.xml").decode()
     for fragment in ("/tmp/", "/work/", "/root/", "/home/", "pythonfmu_", "satfmu_build_"):
         assert fragment not in text
+
+
+def build_machine_paths():
+    """Absolute paths of this machine that a build could leak into an FMU."""
+    tmp = tempfile.gettempdir()
+    return sorted({str(ROOT), str(Path.home()), sys.prefix, sys.base_prefix, str(Path.cwd()),
+                   f"{tmp}/satfmu_build_", f"{tmp}/pythonfmu_"})
+
+
+def test_no_build_machine_path_in_any_text_of_the_fmu(any_fmu):
+    """modelDescription, documentation and every resource (satfmu, pythonfmu, the
+    script, requirements, coefficients); the binaries are pythonfmu's, not built here."""
+    paths = build_machine_paths()
+    with zipfile.ZipFile(any_fmu) as z:
+        texts = {i.filename: z.read(i).decode("utf-8") for i in z.infolist()
+                 if not i.filename.startswith("binaries/") and not i.is_dir()}
+    assert "resources/requirements.txt" in texts and "documentation/index.html" in texts
+    found = [(name, p) for name, text in texts.items() for p in paths if p in text]
+    assert found == []
+
+
+# -- reproducible build ------------------------------------------------------------------
+
+def build_fmus():
+    """build_scripts/build_fmus.py as a module."""
+    spec = importlib.util.spec_from_file_location("build_fmus", ROOT / "build_scripts" / "build_fmus.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def member(fmu, name="modelDescription.xml"):
+    with zipfile.ZipFile(fmu) as z:
+        return z.read(name)
+
+
+def guid(fmu):
+    return ET.fromstring(member(fmu)).get("guid")
+
+
+def test_rebuild_from_unchanged_sources_is_byte_identical(any_fmu, tmp_path):
+    build, folder = build_fmus(), ROOT / "fmu_src" / any_fmu.stem
+    first, second = build.build_one(folder, tmp_path / "a"), build.build_one(folder, tmp_path / "b")
+    assert member(first) == member(second)              # same GUID, same text
+    assert first.read_bytes() == second.read_bytes()    # fixed timestamps: the same zip
+    assert guid(first).startswith("{") and len(guid(first)) == 38
+
+
+def edit_script(tree):
+    script = tree / "AttitudeProfile" / "AttitudeProfile.py"
+    script.write_text(script.read_text().replace("amplitude of the {angle} oscillation",
+                                                 "amplitude of the {angle} swing"))
+
+
+def edit_readme(tree):
+    readme = tree / "AttitudeProfile" / "readme.md"
+    readme.write_text(readme.read_text() + "\nOne more line.\n")
+
+
+def edit_library(tree):
+    frames = tree / "satfmu" / "frames.py"
+    frames.write_text(frames.read_text() + "\n# one more comment\n")
+
+
+@pytest.mark.parametrize("edit", [edit_script, edit_readme, edit_library])
+def test_guid_changes_when_a_source_changes(edit, tmp_path, monkeypatch):
+    """A copied source tree with one edit: another GUID; unedited, the same one."""
+    build = build_fmus()
+    tree = tmp_path / "src"
+    shutil.copytree(ROOT / "fmu_src" / "AttitudeProfile", tree / "AttitudeProfile")
+    shutil.copytree(ROOT / "fmu_src" / "satfmu", tree / "satfmu",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.setattr(build, "LIBRARY", tree / "satfmu")
+    original = build.build_one(tree / "AttitudeProfile", tmp_path / "original")
+    assert guid(original) == guid(build.build_one(ROOT / "fmu_src" / "AttitudeProfile", tmp_path / "real"))
+    edit(tree)
+    edited = build.build_one(tree / "AttitudeProfile", tmp_path / "edited")
+    assert guid(edited) != guid(original)
+    if edit is edit_script:   # the new text is in, and nothing but it and the GUID changed
+        text = member(edited).decode()
+        assert "amplitude of the yaw swing" in text
+        assert (text.replace(guid(edited), guid(original)).replace(" swing", " oscillation")
+                == member(original).decode())
+    else:
+        assert member(edited).replace(guid(edited).encode(), b"") == \
+            member(original).replace(guid(original).encode(), b"")

@@ -176,3 +176,22 @@ def test_property_closed_form_triad_equals_general_triad(u, inc, yaw, pitch, rol
     C_vec = V.triad(np.array([det.zenith_B(pitch, roll)]), np.array([b_B]),
                     np.array([[0.0, 0.0, 1.0]]), np.array([a_O]))
     np.testing.assert_allclose(C_vec[0], C_BO, atol=1e-12)
+
+
+def test_optimal_two_vector_matches_scipy_weighted_align_vectors():
+    """Wahba by SVD against scipy's align_vectors with the same finite weights."""
+    rng = np.random.default_rng(11)
+    n, s_B, s_es = 50, 200e-9, 1e-3
+    u, inc = rng.uniform(0, 2 * np.pi, n), rng.uniform(0.3, 1.4, n)
+    a_O = V.paper_dipole_O(u, inc, np.full(n, LAM))
+    C = V.dcm_from_euler321(np.full(n, 0.2), np.full(n, 0.05), np.full(n, -0.04))
+    b_B = np.einsum("nij,nj->ni", C, a_O) + rng.normal(0, s_B, (n, 3))
+    pitch, roll = 0.05 + rng.normal(0, s_es, n), -0.04 + rng.normal(0, s_es, n)
+    yaw, p, r = V.optimal_two_vector(b_B, a_O, pitch, roll, s_B, s_es)
+    z_B = V.zenith_B(pitch, roll)
+    for k in range(n):
+        bn = np.linalg.norm(b_B[k])
+        w = [1 / s_es ** 2, (bn / s_B) ** 2]
+        R, _ = Rotation.align_vectors([[0, 0, 1], a_O[k] / np.linalg.norm(a_O[k])],
+                                      [z_B[k], b_B[k] / bn], weights=w)
+        np.testing.assert_allclose([yaw[k], p[k], r[k]], R.as_euler("ZYX"), atol=1e-9)

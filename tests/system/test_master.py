@@ -43,18 +43,21 @@ def test_gauss_seidel_perfect_sensors_recover_attitude_every_step(perfect, incli
 
 
 def test_jacobi_lags_gauss_seidel_by_one_step(perfect):
-    """In Jacobi mode each input takes its source's value one exchange earlier: pitch
-    goes Truth -> EarthSensor -> AD, so Jacobi's pitch at t is Gauss-Seidel's at t - 2h."""
+    """In Jacobi mode (libcosim's semantics) the system is initialised consistently, so
+    t = 0 is Gauss-Seidel's t = 0; after that each input takes its source's value one
+    exchange earlier: pitch goes Truth -> EarthSensor -> AD, so Jacobi's pitch at t is
+    Gauss-Seidel's at t - 2h (and at h, the consistent value at 0)."""
     perfect.set_parameters({"Orbit.inclination": math.radians(51.6),
                             "Truth.amplitude_yaw": math.radians(20.0), "Truth.period_yaw": 900.0,
                             "Truth.amplitude_pitch": math.radians(2.0), "Truth.period_pitch": 120.0})
     gs = perfect.run(stop_time=300.0, step=2.0, record=RECORD)
     jac = perfect.run(stop_time=300.0, step=2.0, record=RECORD + ["Orbit.orbit.u"], algorithm="jacobi")
     assert not np.allclose(jac["AD.att.yaw"], gs["AD.att.yaw"], atol=1e-6)
-    # From t = 3h on every path (the longest, Orbit -> Field -> Magnetometer -> AD, has
-    # three exchanges) carries real values; before that AD holds its initial solution.
-    np.testing.assert_allclose(jac["AD.att.pitch"][3:], gs["AD.att.pitch"][1:-2], atol=1e-12)
-    assert not jac["AD.att.valid"][:3].any() and jac["AD.att.valid"][3:].all()
+    for name in RECORD:  # initialisation propagated every path (the longest has three exchanges)
+        assert jac[name][0] == gs[name][0], name
+    np.testing.assert_allclose(jac["AD.att.pitch"][2:], gs["AD.att.pitch"][:-2], atol=1e-12)
+    assert jac["AD.att.pitch"][1] == gs["AD.att.pitch"][0]
+    assert jac["AD.att.valid"].all()
     assert np.abs(jac["AD.att.pitch"][2:] - gs["AD.att.pitch"][2:]).max() > 1e-3  # a real lag
 
 

@@ -9,8 +9,24 @@ The SSD is read with fmpy's SSP reader. Two algorithms:
   at each communication point t every component gets its inputs from the outputs
   its sources just produced at t, so memoryless FMUs (which recompute outputs when
   inputs are set) give the estimate at t from measurements at t;
-- ``jacobi``: every component's outputs are read first, then all inputs are set
-  from them, so each input lags its source by one step (as in OSP libcosim).
+- ``jacobi``: OSP libcosim's fixed-step semantics (libcosim 0.11, as shipped with
+  libcosimpy 0.0.6), reproduced call for call so that both give the same numbers
+  (tests/system/test_libcosim.py):
+
+  * initialisation: parameters, setupExperiment, enterInitializationMode, read the
+    outputs; then N - 1 rounds (N = number of components) of "set every input from
+    the outputs read last, read every output", then set every input once more and
+    exitInitializationMode. Values therefore propagate through the system in
+    initialisation mode (libcosim runs N iterations of set/get/transfer, the first
+    of which has nothing to transfer yet), and the outputs at t = start_time are
+    those of a consistent system, as in Gauss-Seidel;
+  * each macro step t -> t + h: read every output (the row at t), set every input
+    from those values, doStep every component; so from the first step on each
+    input lags its source by one step;
+  * time: libcosim counts integer nanoseconds; the communication point k is
+    (t0_ns + k h_ns) / 1e9 s and each doStep gets the difference of consecutive
+    points (t0_ns, h_ns = start_time, step rounded to nanoseconds), which equals
+    start_time + k * step when the step is a whole number of seconds.
 
 Every mistake in a system file is reported at load time, all of them at once: an
 unknown component, FMU or variable, an unconnected input, a type or unit
@@ -272,7 +288,7 @@ class System:
             raise SystemStructureError(self.source, problems)
 
     # -- running --------------------------------------------------------------------
-    def _instantiate(self, start_time):
+    def _instantiate(self, start_time, exit_initialization=True):
         for node in self.nodes.values():
             if node.fmu is None:
                 node.unzipped = extract(str(node.fmu_path))
@@ -286,11 +302,33 @@ class System:
             for name, value in node.parameters.items():
                 getattr(node.fmu, _SET.get(node.vars[name].type, "setString"))(
                     [node.vars[name].valueReference], [value])
-            node.fmu.enterInitializationMode()
-            node.fmu.exitInitializationMode()
             node.out_plan = [(getattr(node.fmu, _GET[k]), [node.vars[n].valueReference for n in names], k)
                              for k, names in node.out_names.items()]
             node.in_calls = [(getattr(node.fmu, setter), vrs, refs) for setter, vrs, refs in node.in_plan]
+            node.fmu.enterInitializationMode()
+            if exit_initialization:
+                node.fmu.exitInitializationMode()
+
+    def _initialize_jacobi(self):
+        """libcosim's initialisation (fixed_step_algorithm::initialize), in initialisation mode.
+
+        libcosim reads every output after enterInitializationMode, then runs N iterations
+        (N = number of components) of "set the transferred inputs, read the outputs,
+        transfer"; the first iteration has nothing to transfer yet, so it reads the same
+        outputs again. Then it sets the last transferred inputs and calls
+        exitInitializationMode; the read after it is the first row of run().
+        """
+        nodes = list(self.nodes.values())
+        for node in nodes:
+            self._read(node)
+        for _ in range(len(nodes) - 1):
+            for node in nodes:
+                self._write(node)
+            for node in nodes:
+                self._read(node)
+        for node in nodes:
+            self._write(node)
+            node.fmu.exitInitializationMode()
 
     @staticmethod
     def _read(node):
@@ -313,6 +351,8 @@ class System:
         """
         names = list(record)
         problems = []
+        if algorithm not in ("gauss-seidel", "jacobi"):
+            problems.append(f"algorithm: expected 'gauss-seidel' or 'jacobi', got {algorithm!r}")
         for full in names:
             comp, _, var = full.partition(".")
             node = self.nodes.get(comp)
@@ -327,7 +367,12 @@ class System:
         if steps < 1 or abs(start_time + steps * step - stop_time) > 1e-9 * max(1.0, abs(stop_time)):
             raise ValueError(f"stop_time - start_time = {stop_time - start_time} s: expected a "
                              f"positive multiple of step = {step} s")
-        self._instantiate(start_time)
+        jacobi = algorithm == "jacobi"
+        self._instantiate(start_time, exit_initialization=not jacobi)
+        if jacobi:
+            self._initialize_jacobi()
+            t0_ns, h_ns = round(start_time * 1e9), round(step * 1e9)  # libcosim's clock
+            times = [(t0_ns + k * h_ns) / 1e9 for k in range(steps + 1)]
         slots = [(self.nodes[f.partition('.')[0]], *self.nodes[f.partition('.')[0]].slot[f.partition('.')[2]])
                  for f in names]
         dtype = [("time", np.float64)] + [(f, _DTYPE[kind]) for f, (_, kind, _) in zip(names, slots)]
@@ -335,8 +380,8 @@ class System:
         bar = _progress(steps, progress)
         order, nodes = self.order, list(self.nodes.values())
         for k in range(steps + 1):
-            t = start_time + k * step
-            if algorithm == "gauss-seidel":
+            t = times[k] if jacobi else start_time + k * step
+            if not jacobi:
                 for node in order:
                     self._write(node)
                     self._read(node)
@@ -346,10 +391,11 @@ class System:
             rows[k] = (t, *[n.out_values[kind][i] for n, kind, i in slots])
             if k == steps:
                 break
-            for node in (nodes if algorithm == "jacobi" else self.refresh):
+            for node in (nodes if jacobi else self.refresh):
                 self._write(node)
+            h = times[k + 1] - t if jacobi else step
             for node in nodes:
-                node.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+                node.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
             if bar is not None and k % 100 == 0:
                 bar.update(min(100, steps - k))
         if bar is not None:

@@ -11,8 +11,11 @@ What the framework owns, so that each model only fills a few hooks:
 - direct feedthrough: setting an input marks the outputs stale; the next get
   recomputes them once (``update`` hook), so the outputs at time t reflect the
   inputs at time t;
-- the FMI call sequence: a step before initialisation, or with a non-positive or
-  non-finite size, is refused (doStep returns fmi2Discard) with a logged message;
+- the FMI call sequence: a step before initialisation or after fmi2Terminate, or
+  with a non-positive or non-finite size, is refused (doStep returns fmi2Discard)
+  with a logged message; a set after fmi2Terminate and an unknown value reference
+  are refused with fmi2Fatal (pythonfmu 0.7.0 has no other way to fail a get or set),
+  the reason in the message, and the instance stays alive (see ``_to_host``);
 - no Python exception reaches pythonfmu from ``update``: pythonfmu turns any
   exception into fmi2Fatal and the host's simulation dies. Unexpected errors are
   logged as fmi2Error messages and the step is refused (fmi2Discard) instead;
@@ -26,6 +29,7 @@ What the framework owns, so that each model only fills a few hooks:
   of the FMI logger, so '%' is escaped.
 """
 import copy
+import ctypes
 import math
 
 import pythonfmu
@@ -34,6 +38,13 @@ from pythonfmu.enums import Fmi2Initial, Fmi2Status
 
 INPUT, OUTPUT, PARAMETER = Fmi2Causality.input, Fmi2Causality.output, Fmi2Causality.parameter
 _TYPES = {float: Real, int: Integer, bool: Boolean, str: String}
+_incref = ctypes.pythonapi.Py_IncRef
+_incref.argtypes, _incref.restype = [ctypes.py_object], None
+
+
+def _an(cls):
+    """'a Real', 'an Integer': the type name with its article, for messages."""
+    return f"{'an' if cls.__name__[0] in 'AEIOU' else 'a'} {cls.__name__}"
 
 
 class Fmi2Slave(pythonfmu.Fmi2Slave):
@@ -53,6 +64,7 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
         self._checked = None    # parameter values check_parameters last saw
         self._dirty = True
         self._initialized = False
+        self._terminated = False
         self.time = 0.0
 
     # -- declaration ------------------------------------------------------------
@@ -119,9 +131,16 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
         self._checked = [getattr(self, a) for a in self._parameters]
         return self._guard(self.check_parameters)
 
+    def terminate(self):
+        self._terminated = True
+
     def do_step(self, current_time, step_size):
         if not self._initialized:
             self.log("doStep: expected a call after exitInitializationMode, got one before",
+                     Fmi2Status.discard)
+            return False
+        if self._terminated:
+            self.log("doStep: expected a call before fmi2Terminate, got one after",
                      Fmi2Status.discard)
             return False
         if not (step_size > 0.0 and math.isfinite(step_size)):
@@ -152,6 +171,21 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
                      f"{type(exc).__name__}: {exc}", Fmi2Status.error)
             return False
 
+    def _to_host(self, exc):
+        """``exc``, to be raised to pythonfmu, which answers it with fmi2Fatal.
+
+        pythonfmu 0.7.0 then drops one reference to this instance, to its class and to
+        its log queue (PySlaveInstance::cleanPyObject) but keeps the pointers and uses
+        them in every later call: once the garbage collector has freed the instance,
+        the host's next call on it (fmi2FreeInstance included) crashes the process.
+        One extra reference to each of the three, taken here, is the one it drops.
+        Outside pythonfmu (``resources`` None: the build, unit tests) nothing is taken.
+        """
+        if self.resources is not None:
+            for obj in (self, type(self), self.log_queue):
+                _incref(obj)
+        return exc
+
     def _refresh(self):
         self._dirty = False
         self._guard(self.update)
@@ -163,17 +197,23 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
         try:
             return [getattr(self, attr[vr]) for vr in vrs]
         except KeyError as exc:  # pythonfmu turns this into fmi2Fatal: say why first
-            raise KeyError(f"get{cls.__name__}: value reference {exc} is not a "
-                           f"{cls.__name__} variable of {self.modelName}") from None
+            raise self._to_host(KeyError(f"get{cls.__name__}: value reference {exc} is not "
+                                         f"{_an(cls)} variable of {self.modelName}")) from None
 
     def _set(self, cls, vrs, values):
+        if self._terminated:
+            raise self._to_host(RuntimeError(
+                f"set{cls.__name__}: expected a call before fmi2Terminate, got one after "
+                f"(value references {list(vrs)}); nothing was set"))
         attr = self._writable[cls]
         try:
             for vr, value in zip(vrs, values):
                 setattr(self, attr[vr], value)
         except KeyError as exc:
-            raise KeyError(f"set{cls.__name__}: value reference {exc} is not a settable "
-                           f"{cls.__name__} variable of {self.modelName}") from None
+            self._dirty = True  # the values before the unknown reference are set
+            raise self._to_host(KeyError(f"set{cls.__name__}: value reference {exc} is not a settable "
+                                         f"{cls.__name__} variable (input or parameter) of "
+                                         f"{self.modelName}")) from None
         self._dirty = True
 
     # The C side converts with PyFloat_AsDouble / PyLong_AsLong / PyObject_IsTrue,

@@ -1,0 +1,268 @@
+"""Export the FMUs as test FMUs for the FMI cross-check (rules 4.1, sec. 9.1.4, 9.1.5, app. B).
+
+    python build_scripts/export_crosscheck.py [--out DIR] [--models-dir DIR] [Model ...]
+
+writes, per FMU found under fmu_src/,
+
+    DIR/fmus/2.0/cs/linux64/satfmu/<satfmu version>/<Model>/
+        <Model>.fmu       the FMU (copied from --models-dir, built there first if missing)
+        <Model>_in.csv    input signals, for FMUs with inputs: every input of the FMU
+        <Model>_ref.csv   reference result: time and up to 10 important outputs
+        <Model>_ref.opt   StartTime, StopTime, StepSize (the communication step), RelTol
+        ReadMe.md         what the inputs are and how the reference was made
+
+The inputs are computed with the satfmu library (no FMU involved): the circular orbit
+of the Orbit FMU's default parameters over a little more than one revolution, the
+paper's dipole field along it, and a true attitude profile (SinusoidalAttitude); the
+AttitudeDetermination FMU gets perfect sensors (Earth-sensor angles = truth, field =
+C_BO(truth) times the onboard dipole) with a 100 s Earth-sensor dropout, the
+EarthSensor a pitch slew beyond its field of view. The reference is what fmpy's
+``simulate_fmu(..., input=...)`` computes from the written _in.csv (read back with
+fmpy's reader, so the file itself reproduces it), default parameters, fixed step.
+
+CSV (rules, appendix B): comma separated, the header quoted and named exactly as in
+the modelDescription, time first and increasing, numbers as C literals (17
+significant digits, so values survive the round trip), Booleans as 0 and 1, no file
+over 1 MB. Note that fmpy's recorder reads the outputs after each doStep, before it
+applies the inputs of the new time: a row t + h of a direct-feedthrough output holds
+the response to the inputs of row t (an importer that sets inputs before reading
+would lag less; the comparison band of the cross-check covers one step).
+"""
+import argparse
+import math
+import shutil
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "fmu_src"))
+sys.path.insert(0, str(ROOT / "build_scripts"))
+
+import satfmu  # noqa: E402
+from satfmu import dipole  # noqa: E402
+from satfmu.frames import dcm_from_euler321, mat_vec  # noqa: E402
+from satfmu.orbit import CircularOrbit, SinusoidalAttitude  # noqa: E402
+
+TOOL = "satfmu"
+START, STOP, STEP = 0.0, 6000.0, 10.0   # [s]; one revolution at 500 km is 5677 s
+REL_TOL = 1e-6                          # passed to fmi2SetupExperiment; the FMUs are closed form
+MAX_REF_COLUMNS = 10                    # rules 9.1.4: "at most 10 of the important variables"
+MAX_CSV_BYTES = 1_000_000               # rules, appendix B
+
+#: The Orbit FMU's default elements and the dipole moment of the field FMUs.
+ORBIT = CircularOrbit(altitude=500e3, inclination=math.radians(51.6))
+MOMENT = dipole.DIPOLE_MOMENT
+#: True attitude for the magnetometer and the attitude determination: the paper's
+#: 5/3/4 deg plus a 20 deg yaw swing (900 s) and a 1 deg pitch nod (600 s).
+TRUTH = SinusoidalAttitude(math.radians(5.0), math.radians(3.0), math.radians(4.0),
+                           amplitude_yaw=math.radians(20.0), amplitude_pitch=math.radians(1.0),
+                           period_yaw=900.0, period_pitch=600.0)
+#: The Earth sensor's truth: a pitch slew to 33 deg, beyond its 30 deg field of view.
+SLEW = SinusoidalAttitude(0.0, math.radians(3.0), math.radians(4.0), amplitude_pitch=math.radians(30.0),
+                          amplitude_roll=math.radians(2.0), period_pitch=3000.0, period_roll=600.0)
+#: AttitudeDetermination: Earth sensor invalid on [3000, 3100) s.
+DROPOUT = (3000.0, 3100.0)
+
+
+def times():
+    """The communication points START, START + STEP, ..., STOP [s] (exact multiples)."""
+    return START + STEP * np.arange(int(round((STOP - START) / STEP)) + 1)
+
+
+def orbit_state(t):
+    r, v, _ = ORBIT.state(t)
+    return r, v
+
+
+def _columns(rows, names):
+    return {n: np.array([row[i] for row in rows]) for i, n in enumerate(names)}
+
+
+def field_inputs(ts):
+    axes = [f"orbit.{q}_{a}" for q in "rv" for a in "xyz"]
+    return _columns([(*r, *v) for r, v in map(orbit_state, ts)], axes)
+
+
+def earth_sensor_inputs(ts):
+    return _columns([SLEW.angles(t)[1:] for t in ts], ["truth.pitch", "truth.roll"])
+
+
+def magnetometer_inputs(ts):
+    rows = []
+    for t in ts:
+        a_O, _ = dipole.paper_dipole_from_state(*orbit_state(t), MOMENT)
+        rows.append((*a_O, *TRUTH.angles(t)))
+    return _columns(rows, [f"field.B_O_{a}" for a in "xyz"] + ["truth.yaw", "truth.pitch", "truth.roll"])
+
+
+def attitude_determination_inputs(ts):
+    rows = []
+    for t in ts:
+        r, v = orbit_state(t)
+        a_O, _ = dipole.paper_dipole_from_state(r, v, MOMENT)
+        yaw, pitch, roll = TRUTH.angles(t)
+        b_B = mat_vec(dcm_from_euler321(yaw, pitch, roll), a_O)
+        rows.append((pitch, roll, not DROPOUT[0] <= t < DROPOUT[1], *b_B, True, *r, *v))
+    names = (["es.pitch", "es.roll", "es.valid"] + [f"mag.B_{a}" for a in "xyz"] + ["mag.valid"]
+             + [f"orbit.{q}_{a}" for q in "rv" for a in "xyz"])
+    return _columns(rows, names)
+
+
+@dataclass
+class Case:
+    """What the cross-check runs for one FMU: inputs(times) -> {name: array}, recorded outputs."""
+    inputs: object = None
+    outputs: tuple = ()
+    description: str = ""
+
+
+CASES = {
+    "Orbit": Case(None, tuple(f"orbit.{q}_{a}" for q in "rv" for a in "xyz")
+                  + ("orbit.u", "orbit.radius", "orbit.valid"),
+                  "default orbit (500 km, 51.6 deg), no inputs"),
+    "AttitudeProfile": Case(None, ("truth.yaw", "truth.pitch", "truth.roll", "truth.q0", "truth.q1",
+                                   "truth.q2", "truth.q3", "truth.valid"),
+                            "default profile (constant 5/3/4 deg), no inputs"),
+    "GeomagneticField": Case(field_inputs, tuple(f"field.B_{f}_{a}" for f in "ON" for a in "xyz")
+                             + ("field.valid",), "paper dipole along the default orbit"),
+    "EarthSensor": Case(earth_sensor_inputs, ("es.pitch", "es.roll", "es.valid"),
+                        "pitch slew to 33 deg: out of the 30 deg field of view twice"),
+    "Magnetometer": Case(magnetometer_inputs, ("mag.B_x", "mag.B_y", "mag.B_z", "mag.valid"),
+                         "dipole field along the orbit, yaw swing of 20 deg"),
+    "AttitudeDetermination": Case(attitude_determination_inputs,
+                                  ("att.yaw", "att.pitch", "att.roll", "triad.yaw", "att.q0",
+                                   "att.geometry", "att.yaw_sigma", "triad.yaw_sigma", "att.valid",
+                                   "att.status"),
+                                  "perfect sensors along the orbit, Earth-sensor dropout 3000-3100 s"),
+}
+
+
+# -- files ----------------------------------------------------------------------------------
+def _literal(value, kind):
+    if kind == "Boolean":
+        return "1" if value else "0"
+    if kind in ("Integer", "Enumeration"):
+        return str(int(value))
+    return repr(float(value))   # shortest round-trip literal, valid C syntax
+
+
+def write_csv(path, time, columns, kinds):
+    """Write a cross-check CSV: quoted header "time", names...; one row per time."""
+    names = list(columns)
+    lines = [",".join(f'"{n}"' for n in ["time", *names])]
+    for k, t in enumerate(time):
+        lines.append(",".join([repr(float(t))] + [_literal(columns[n][k], kinds[n]) for n in names]))
+    Path(path).write_text("\n".join(lines) + "\n")
+    size = Path(path).stat().st_size
+    if size > MAX_CSV_BYTES:
+        raise RuntimeError(f"{path}: expected at most {MAX_CSV_BYTES} bytes (cross-check rules), "
+                           f"got {size}")
+
+
+def write_opt(path):
+    Path(path).write_text(f"StartTime, {START!r}\nStopTime, {STOP!r}\nStepSize, {STEP!r}\n"
+                          f"RelTol, {REL_TOL!r}\n")
+
+
+def write_readme(path, name, case, has_inputs):
+    import fmpy
+    source = f", inputs read from {name}_in.csv (computed with the satfmu library)" if has_inputs else ""
+    Path(path).write_text(
+        f"# {name}\n\n"
+        f"Exported by {TOOL} {satfmu.__version__}: an FMI 2.0 Co-Simulation FMU for linux64 built with "
+        f"pythonfmu 0.7.0; the host process needs CPython 3 (shared libpython) with numpy, see the "
+        f"satfmu README.\n\n"
+        f"Case: {case.description}; default parameters.\n\n"
+        f"Reference: fmpy {fmpy.__version__} simulate_fmu from {START:g} s to {STOP:g} s with a fixed "
+        f"communication step of {STEP:g} s{source}.\n")
+
+
+def model_dir(out, name):
+    """out/fmus/2.0/cs/linux64/satfmu/<version>/<name>."""
+    return Path(out) / "fmus" / "2.0" / "cs" / "linux64" / TOOL / satfmu.__version__ / name
+
+
+def simulate(fmu, in_csv, outputs, messages=None):
+    """fmpy's simulate_fmu of the reference run, inputs read from in_csv (None: no inputs)."""
+    from fmpy import simulate_fmu
+    from fmpy.util import read_csv
+
+    def logger(component, instance, status, category, message):
+        if messages is not None:
+            messages.append((status, message.decode("utf-8", "replace")))
+    return simulate_fmu(str(fmu), start_time=START, stop_time=STOP, output_interval=STEP,
+                        relative_tolerance=REL_TOL, input=None if in_csv is None else read_csv(str(in_csv)),
+                        output=list(outputs), logger=logger)
+
+
+def export_one(fmu, out):
+    """Write the cross-check folder of one FMU; return (folder, log messages of the run)."""
+    from fmpy import read_model_description
+    fmu = Path(fmu)
+    name = fmu.stem
+    md = read_model_description(str(fmu))
+    kinds = {v.name: v.type for v in md.modelVariables}
+    inputs = [v.name for v in md.modelVariables if v.causality == "input"]
+    case = CASES.get(name)
+    if case is None and inputs:
+        raise SystemExit(f"{name}: has inputs {inputs} but no cross-check case in {Path(__file__).name} "
+                         f"(CASES); add meaningful input signals for it")
+    if case is None:
+        case = Case(None, tuple(v.name for v in md.modelVariables if v.causality == "output")
+                    [:MAX_REF_COLUMNS])
+    outputs = list(case.outputs)
+    unknown = [n for n in outputs if kinds.get(n) is None]
+    if unknown or len(outputs) > MAX_REF_COLUMNS:
+        raise SystemExit(f"{name}: expected at most {MAX_REF_COLUMNS} outputs of the FMU, got {outputs}")
+
+    folder = model_dir(out, name)
+    if folder.exists():
+        shutil.rmtree(folder)
+    folder.mkdir(parents=True)
+    shutil.copyfile(fmu, folder / f"{name}.fmu")
+    in_csv = None
+    if inputs:
+        ts = times()
+        signals = case.inputs(ts)
+        if set(signals) != set(inputs):
+            raise SystemExit(f"{name}: expected input signals for exactly {inputs}, got {sorted(signals)}")
+        in_csv = folder / f"{name}_in.csv"
+        write_csv(in_csv, ts, {n: signals[n] for n in inputs}, kinds)   # modelDescription order
+    messages = []
+    result = simulate(folder / f"{name}.fmu", in_csv, outputs, messages)
+    write_csv(folder / f"{name}_ref.csv", result["time"], {n: result[n] for n in outputs}, kinds)
+    write_opt(folder / f"{name}_ref.opt")
+    write_readme(folder / "ReadMe.md", name, case, bool(inputs))
+    return folder, messages
+
+
+def export(out, fmus):
+    """Export every FMU of ``fmus`` (paths) into the cross-check tree under ``out``."""
+    return {Path(f).stem: export_one(f, out)[0] for f in fmus}
+
+
+def main(argv=None):
+    from build_fmus import build_one, discover
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("models", nargs="*", help="FMU names (default: every folder under fmu_src/)")
+    parser.add_argument("--out", default=str(ROOT / "build" / "crosscheck"), help="output folder")
+    parser.add_argument("--models-dir", default=str(ROOT / "models"),
+                        help="where the built FMUs are (missing ones are built there)")
+    args = parser.parse_args(argv)
+    fmus = []
+    for folder in discover(args.models):
+        path = Path(args.models_dir) / f"{folder.name}.fmu"
+        if not path.exists():
+            build_one(folder, args.models_dir)
+        fmus.append(path)
+    for name, folder in export(args.out, fmus).items():
+        sizes = ", ".join(f"{p.name} {p.stat().st_size / 1e3:.0f} kB" for p in sorted(folder.iterdir()))
+        print(f"{folder}: {sizes}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

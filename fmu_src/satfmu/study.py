@@ -1,0 +1,254 @@
+"""Accuracy studies: a study definition (TOML), its parameter samples, the per-run
+reduction of a simulated run to statistics, and the fast vectorised path.
+
+No FMI here: the FMU path (Dask, FMUs) is :mod:`satfmu.fmi.montecarlo`; both take
+the same samples from :func:`sample`, a pure function of (study seed, run index),
+so a rerun, a resumed study and the two paths see identical parameters.
+
+A study file::
+
+    [study]
+    name = "sensor-grade"
+    ssd = "../../models/satellite.ssd"   # relative to the TOML file
+    runs = 200
+    duration = 5677.0                    # [s]
+    step = 10.0                          # [s]
+    seed = 2026
+    variants = ["noise"]                 # parameter sets applied first (optional)
+
+    [fixed]                              # "Component.parameter" = value (SI)
+    "Field.field_model" = 1
+
+    [sample]                             # distributions, per run
+    "Orbit.inclination" = { dist = "uniform", low = 30, high = 98, unit = "deg" }
+    "Magnetometer.sigma" = { dist = "choice", values = [3e-8, 1e-7, 3e-7] }
+    "Magnetometer.scale_x" = { dist = "normal", mean = 1.0, sigma = 0.005 }
+    "Magnetometer.seed" = { dist = "seed" }
+    "AD.sigma_mag" = { same_as = "Magnetometer.sigma" }   # the onboard knows its sensor
+
+Values are in the FMU parameter's SI unit; ``unit = "deg"`` converts degrees to
+radians. A name listed in both tables takes the sampled value.
+"""
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import noise, vectorized
+from .determination import YAW_MODE_ATAN2
+from .errors import InvalidParameterError
+from .igrf import IGRFModel, decimal_year, gmst
+from .field_models import IGRF, PAPER_DIPOLE, TILTED_DIPOLE, parse_epoch
+from .orbit import MU_EARTH, R_REF, j2_rates
+from .sensors import CHANNEL_ES, CHANNEL_MAG
+
+#: The per-run statistics every study reports (angles in degrees).
+METRICS = ("yaw_rms_deg", "yaw_max_deg", "triad_rms_deg", "triad_max_deg", "invalid_fraction",
+           "yaw_sigma_rms_deg", "triad_sigma_rms_deg")
+#: FMU outputs the FMU path records to compute METRICS.
+RECORD = ("Truth.truth.yaw", "AD.att.yaw", "AD.triad.yaw", "AD.att.valid", "AD.att.yaw_sigma",
+          "AD.triad.yaw_sigma")
+
+
+@dataclass
+class Study:
+    """A parsed study file (see the module docstring)."""
+    name: str
+    ssd: Path
+    runs: int
+    duration: float
+    step: float
+    seed: int = 0
+    variants: list = field(default_factory=list)
+    fixed: dict = field(default_factory=dict)
+    sample: dict = field(default_factory=dict)
+
+    @classmethod
+    def load(cls, path):
+        path = Path(path)
+        data = tomllib.loads(path.read_text())
+        s = data.get("study", {})
+        missing = [k for k in ("name", "ssd", "runs", "duration", "step") if k not in s]
+        if missing:
+            raise InvalidParameterError(f"{path}: [study] expected keys {missing}, found {sorted(s)}")
+        study = cls(name=s["name"], ssd=(path.parent / s["ssd"]).resolve(), runs=int(s["runs"]),
+                    duration=float(s["duration"]), step=float(s["step"]), seed=int(s.get("seed", 0)),
+                    variants=list(s.get("variants", [])), fixed=dict(data.get("fixed", {})),
+                    sample=dict(data.get("sample", {})))
+        steps = study.duration / study.step
+        if not (study.step > 0 and steps >= 1 and abs(steps - round(steps)) < 1e-9 * steps):
+            raise InvalidParameterError(f"{path}: expected duration a positive multiple of step, "
+                                        f"got duration = {study.duration} s, step = {study.step} s")
+        for name, spec in study.sample.items():
+            _draw(np.random.default_rng(0), name, spec)  # fail early on a bad distribution
+        return study
+
+
+def _draw(rng, name, spec):
+    if not isinstance(spec, dict):
+        return spec
+    if "same_as" in spec:
+        return None
+    dist = spec.get("dist")
+    factor = math.pi / 180.0 if spec.get("unit") == "deg" else 1.0
+    if dist == "uniform":
+        return factor * rng.uniform(spec["low"], spec["high"])
+    if dist == "normal":
+        return factor * rng.normal(spec["mean"], spec["sigma"])
+    if dist == "choice":
+        values = spec["values"]
+        value = values[int(rng.integers(len(values)))]
+        return factor * value if isinstance(value, float) else value
+    if dist == "seed":
+        return int(rng.integers(1, 2 ** 31))
+    raise InvalidParameterError(f"sample {name}: expected dist uniform, normal, choice or seed, got {spec!r}")
+
+
+def sample(study, index):
+    """Parameters {"Component.parameter": value} of run `index`: fixed ones, then draws."""
+    rng = np.random.default_rng([study.seed, index])
+    params = dict(study.fixed)
+    for name in sorted(study.sample):
+        if "same_as" not in study.sample[name]:
+            params[name] = _draw(rng, name, study.sample[name])
+    for name, spec in study.sample.items():
+        if "same_as" in spec:
+            if spec["same_as"] not in params:
+                raise InvalidParameterError(f"sample {name}: same_as {spec['same_as']!r} is not a parameter of the study")
+            params[name] = params[spec["same_as"]]
+    return params
+
+
+def reduce_run(truth_yaw, yaw, triad_yaw, valid, yaw_sigma, triad_sigma):
+    """METRICS of one run from its recorded arrays (angles [rad], valid bool)."""
+    ok = np.asarray(valid, dtype=bool)
+    def err(x):
+        return np.degrees(np.angle(np.exp(1j * (np.asarray(x)[ok] - np.asarray(truth_yaw)[ok]))))
+    def rms(x):
+        return float(np.sqrt(np.mean(np.square(x)))) if len(x) else math.nan
+    e_sep, e_triad = err(yaw), err(triad_yaw)
+    return dict(yaw_rms_deg=rms(e_sep), yaw_max_deg=float(np.abs(e_sep).max()) if ok.any() else math.nan,
+                triad_rms_deg=rms(e_triad),
+                triad_max_deg=float(np.abs(e_triad).max()) if ok.any() else math.nan,
+                invalid_fraction=float(1.0 - ok.mean()),
+                yaw_sigma_rms_deg=rms(np.degrees(np.asarray(yaw_sigma)[ok])),
+                triad_sigma_rms_deg=rms(np.degrees(np.asarray(triad_sigma)[ok])))
+
+
+# -- the fast path: the satellite system in numpy, same models as the FMUs ------------------
+_DEFAULTS = {  # the FMUs' parameter defaults, for what the SSD and the study leave unset
+    "Orbit.altitude": 500e3, "Orbit.inclination": math.radians(51.6), "Orbit.raan": 0.0,
+    "Orbit.u0": 0.0, "Orbit.j2": False, "Orbit.epoch": "2025-01-01T00:00:00Z",
+    "Field.field_model": PAPER_DIPOLE, "Field.igrf_degree": 13, "Field.dipole_moment": 7.7e15,
+    "Field.epoch": "2025-01-01T00:00:00Z",
+    "Truth.yaw0": math.radians(5), "Truth.pitch0": math.radians(3), "Truth.roll0": math.radians(4),
+    **{f"Truth.amplitude_{a}": 0.0 for a in ("yaw", "pitch", "roll")},
+    **{f"Truth.period_{a}": 600.0 for a in ("yaw", "pitch", "roll")},
+    "EarthSensor.bias_pitch": 0.0, "EarthSensor.bias_roll": 0.0, "EarthSensor.sigma": 0.0,
+    "EarthSensor.seed": 1, "EarthSensor.fov_limit": math.radians(30.0),
+    **{f"Magnetometer.scale_{a}": 1.0 for a in "xyz"}, **{f"Magnetometer.bias_{a}": 0.0 for a in "xyz"},
+    **{f"Magnetometer.misalignment_{a}": 0.0 for a in "xyz"},
+    "Magnetometer.sigma": 0.0, "Magnetometer.seed": 2, "Magnetometer.saturation": 1e-4,
+    "Magnetometer.quantum": 0.0,
+    "AD.yaw_mode": YAW_MODE_ATAN2, "AD.onboard_field_model": PAPER_DIPOLE, "AD.igrf_degree": 13,
+    "AD.dipole_moment": 7.7e15, "AD.epoch": "2025-01-01T00:00:00Z",
+    "AD.sigma_es": math.radians(0.05), "AD.sigma_mag": 100e-9, "AD.geometry_min": 0.05,
+}
+
+
+def _field_N(model, degree, moment, r_N, unix_time):
+    """Field in ECI [T] for arrays: paper dipole, tilted dipole or IGRF (GMST rotation)."""
+    if model == PAPER_DIPOLE:
+        r = np.linalg.norm(r_N, axis=1, keepdims=True)
+        rh = r_N / r
+        m = np.array([0.0, 0.0, -moment])
+        return (3.0 * (rh @ m)[:, None] * rh - m) / r ** 3
+    igrf = IGRFModel(degree=1 if model == TILTED_DIPOLE else degree)
+    theta = np.array([gmst(t) for t in unix_time])
+    c, s = np.cos(theta), np.sin(theta)
+    r_E = np.column_stack([c * r_N[:, 0] + s * r_N[:, 1], -s * r_N[:, 0] + c * r_N[:, 1], r_N[:, 2]])
+    b_E = np.empty_like(r_E)
+    years = np.array([decimal_year(t) for t in unix_time])
+    for year in np.unique(np.round(years, 3)):  # the FMU's cache step: 1e-3 year
+        sel = np.round(years, 3) == year
+        b_E[sel] = igrf.field_ecef_array(r_E[sel], years[sel][0])
+    return np.column_stack([c * b_E[:, 0] - s * b_E[:, 1], s * b_E[:, 0] + c * b_E[:, 1], b_E[:, 2]])
+
+
+def _lam(model, moment, radius, unix_time):
+    if model == PAPER_DIPOLE:
+        return moment / radius ** 3
+    return IGRFModel(degree=1).dipole_moment(decimal_year(unix_time[0]))[0] / radius ** 3
+
+
+def _as_type(value, kind):
+    if kind is bool:
+        return value if isinstance(value, bool) else str(value).strip().lower() in ("true", "1")
+    return kind(float(value)) if kind is int else kind(value)
+
+
+def simulate_vectorized(params, duration, step):
+    """One run of the satellite system in numpy: METRICS and the recorded arrays.
+
+    The same models as the FMUs (circular orbit with optional J2, the field models,
+    sinusoidal truth, sensors with the same noise function of seed and time), at the
+    communication points 0, step, ..., duration, as the Gauss-Seidel master sees them.
+    """
+    unknown = sorted(set(params) - set(_DEFAULTS))
+    if unknown:
+        raise InvalidParameterError(f"fast path: expected parameters of {sorted(_DEFAULTS)}, got {unknown}")
+    p = {k: _as_type(v, type(_DEFAULTS[k])) for k, v in {**_DEFAULTS, **params}.items()}
+    t = np.arange(int(round(duration / step)) + 1) * step
+    radius, inc = R_REF + p["Orbit.altitude"], p["Orbit.inclination"]
+    if p["Orbit.j2"]:
+        u_dot, raan_dot = j2_rates(radius, inc)
+    else:
+        u_dot, raan_dot = math.sqrt(MU_EARTH / radius ** 3), 0.0
+    u, raan = p["Orbit.u0"] + u_dot * t, p["Orbit.raan"] + raan_dot * t
+    cu, su, cO, sO, ci, si = np.cos(u), np.sin(u), np.cos(raan), np.sin(raan), math.cos(inc), math.sin(inc)
+    r_N = radius * np.column_stack([cO * cu - sO * su * ci, sO * cu + cO * su * ci, su * si])
+    w = radius * u_dot
+    v_N = np.column_stack([w * (-cO * su - sO * cu * ci) - raan_dot * r_N[:, 1],
+                           w * (-sO * su + cO * cu * ci) + raan_dot * r_N[:, 0], w * cu * si])
+    z0 = r_N / radius
+    y0 = np.cross(r_N, v_N)
+    y0 /= np.linalg.norm(y0, axis=1, keepdims=True)
+    C_ON = np.stack([np.cross(y0, z0), y0, z0], axis=1)
+    unix = parse_epoch(p["Field.epoch"]) + t
+    b_O = np.einsum("nij,nj->ni", C_ON, _field_N(p["Field.field_model"], p["Field.igrf_degree"],
+                                                  p["Field.dipole_moment"], r_N, unix))
+    angles = []
+    for a in ("yaw", "pitch", "roll"):
+        amp = p[f"Truth.amplitude_{a}"]
+        angles.append(p[f"Truth.{a}0"] + (amp * np.sin(2 * math.pi / p[f"Truth.period_{a}"] * t) if amp else 0.0 * t))
+    yaw, pitch, roll = angles
+    es_sigma, es_seed = p["EarthSensor.sigma"], p["EarthSensor.seed"]
+    pitch_m = pitch + p["EarthSensor.bias_pitch"] + (es_sigma * noise.gaussian_array(es_seed, t, CHANNEL_ES[0]) if es_sigma else 0.0)
+    roll_m = roll + p["EarthSensor.bias_roll"] + (es_sigma * noise.gaussian_array(es_seed, t, CHANNEL_ES[1]) if es_sigma else 0.0)
+    es_valid = (np.abs(pitch) <= p["EarthSensor.fov_limit"]) & (np.abs(roll) <= p["EarthSensor.fov_limit"])
+    from .sensors import misalignment_matrix
+    SM = np.diag([p[f"Magnetometer.scale_{a}"] for a in "xyz"]) @ np.array(
+        misalignment_matrix(*(p[f"Magnetometer.misalignment_{a}"] for a in "xyz")))
+    b = np.einsum("ij,nj->ni", SM, np.einsum("nij,nj->ni", vectorized.dcm_from_euler321(yaw, pitch, roll), b_O))
+    b += np.array([p[f"Magnetometer.bias_{a}"] for a in "xyz"])
+    if p["Magnetometer.sigma"]:
+        b += p["Magnetometer.sigma"] * np.column_stack(
+            [noise.gaussian_array(p["Magnetometer.seed"], t, ch) for ch in CHANNEL_MAG])
+    lim = p["Magnetometer.saturation"]
+    saturated = (np.abs(b) >= lim).any(axis=1)
+    b = np.clip(b, -lim, lim)
+    if p["Magnetometer.quantum"]:
+        b = p["Magnetometer.quantum"] * np.floor(b / p["Magnetometer.quantum"] + 0.5)
+    onboard = p["AD.onboard_field_model"]
+    unix_ad = parse_epoch(p["AD.epoch"]) + t
+    a_O = np.einsum("nij,nj->ni", C_ON, _field_N(onboard, p["AD.igrf_degree"], p["AD.dipole_moment"], r_N, unix_ad))
+    lam = np.full(len(t), _lam(onboard, p["AD.dipole_moment"], radius, unix_ad))
+    out = vectorized.determine(pitch_m, roll_m, b, a_O, lam, p["AD.yaw_mode"], p["AD.sigma_es"],
+                               p["AD.sigma_mag"], p["AD.geometry_min"])
+    valid = (out["status"] == 0) & es_valid & ~saturated
+    rec = {"Truth.truth.yaw": yaw, "AD.att.yaw": out["yaw"], "AD.triad.yaw": out["triad_yaw"],
+           "AD.att.valid": valid, "AD.att.yaw_sigma": out["yaw_sigma"],
+           "AD.triad.yaw_sigma": out["triad_yaw_sigma"]}
+    return reduce_run(*(rec[k] for k in RECORD)), rec
