@@ -3,6 +3,8 @@
 An FMU is a folder ``fmu_src/<Model>/`` holding the slave script ``<Model>.py``
 (file name = class name = FMU name: two FMUs whose scripts share a name collide in
 one process) and a ``readme.md``. The build finds them on disk, never from a list.
+A slave class names the packages it needs at run time beyond the standard library in
+``requirements`` (e.g. ``("numpy>=1.24",)``); they go to resources/requirements.txt.
 
     python build_scripts/build_fmus.py [--out models] [--no-validate] [Model ...]
 """

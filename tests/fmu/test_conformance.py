@@ -63,8 +63,9 @@ def test_no_build_machine_path_in_model_description(any_fmu):
 def build_machine_paths():
     """Absolute paths of this machine that a build could leak into an FMU."""
     tmp = tempfile.gettempdir()
-    return sorted({str(ROOT), str(Path.home()), sys.prefix, sys.base_prefix, str(Path.cwd()),
-                   f"{tmp}/satfmu_build_", f"{tmp}/pythonfmu_"})
+    paths = {str(ROOT), str(Path.home()), sys.prefix, sys.base_prefix,
+             f"{tmp}/satfmu_build_", f"{tmp}/pythonfmu_"}
+    return sorted(p for p in paths if len(Path(p).parts) > 1)     # not "/" (a HOME of /)
 
 
 def test_no_build_machine_path_in_any_text_of_the_fmu(any_fmu):

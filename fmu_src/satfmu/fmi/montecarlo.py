@@ -15,6 +15,7 @@ import csv
 import math
 import time
 import traceback
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -30,6 +31,11 @@ def _system(ssd, variants, fmu_dir):
     if key not in _SYSTEMS:
         _SYSTEMS[key] = System.load(ssd, fmu_dir=fmu_dir, variants=variants)
     return _SYSTEMS[key]
+
+
+@lru_cache(maxsize=8)
+def _system_parameters(ssd, variants):
+    return system_parameters(ssd, variants)
 
 
 def system_parameters(ssd, variants=()):
@@ -57,7 +63,7 @@ def run_chunk(study, indices, fmu_dir=None, fast=False):
         t0 = time.perf_counter()
         try:
             if fast:
-                base = system_parameters(study.ssd, study.variants)
+                base = _system_parameters(str(study.ssd), tuple(study.variants))
                 metrics, _ = simulate_vectorized({**base, **params}, study.duration, study.step)
             else:
                 system = _system(study.ssd, study.variants, fmu_dir or study.ssd.parent)
@@ -112,7 +118,7 @@ def run_study(study, out_dir, scheduler="local", workers=2, chunk_size=None, fas
     """
     study = Study.load(study) if not isinstance(study, Study) else study
     out_dir = Path(out_dir)
-    chunk_size = chunk_size or max(1, min(25, math.ceil(study.runs / (4 * max(1, workers)))))
+    chunk_size = chunk_size or max(1, min(20, math.ceil(study.runs / (8 * max(1, workers)))))
     chunks = [list(range(k, min(k + chunk_size, study.runs))) for k in range(0, study.runs, chunk_size)]
     todo = [(k, idx) for k, idx in enumerate(chunks)
             if not (out_dir / "chunks" / f"chunk_{k:05d}.csv").exists()]

@@ -180,6 +180,10 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
         the host's next call on it (fmi2FreeInstance included) crashes the process.
         One extra reference to each of the three, taken here, is the one it drops.
         Outside pythonfmu (``resources`` None: the build, unit tests) nothing is taken.
+
+        pythonfmu also hands the queued log messages to the host before it reads the
+        exception, and that loses it (the host gets "unknown error"): raise before
+        anything is logged in the same call.
         """
         if self.resources is not None:
             for obj in (self, type(self), self.log_queue):
@@ -191,14 +195,15 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
         self._guard(self.update)
 
     def _get(self, cls, vrs):
-        if self._dirty:
-            self._refresh()
         attr = self._readable[cls]
-        try:
-            return [getattr(self, attr[vr]) for vr in vrs]
+        try:  # before the refresh: its log messages would swallow the exception (_to_host)
+            names = [attr[vr] for vr in vrs]
         except KeyError as exc:  # pythonfmu turns this into fmi2Fatal: say why first
             raise self._to_host(KeyError(f"get{cls.__name__}: value reference {exc} is not "
                                          f"{_an(cls)} variable of {self.modelName}")) from None
+        if self._dirty:
+            self._refresh()
+        return [getattr(self, name) for name in names]
 
     def _set(self, cls, vrs, values):
         if self._terminated:
