@@ -28,5 +28,6 @@ bench: fmus                        ## benchmarks: ratios measured side by side
 clean:
 	rm -rf models/*.fmu results
 
-readme: $(STAMP)                   ## rebuild the FMUs and rewrite README's interface tables
+readme: $(STAMP)                   ## rebuild the FMUs, rewrite README's generated tables
 	$(PY) build_scripts/build_fmus.py --update-readme
+	$(PY) tests/fmu/test_misuse.py --update-readme

@@ -7,7 +7,7 @@ import math
 
 from satfmu import determination as det
 from satfmu.errors import (STATUS_EARTH_SENSOR_INVALID, STATUS_MAGNETOMETER_INVALID,
-                           STATUS_OK, NonFiniteInputError, SatfmuError)
+                           STATUS_OK, SatfmuError)
 from satfmu.field_models import PAPER_DIPOLE, FieldModel, parse_epoch
 from satfmu.fmi.slave import INPUT, OUTPUT, PARAMETER, Fmi2Slave, Fmi2Status
 
@@ -18,11 +18,6 @@ STATUS_TEXT = {
     8: "invalid parameter", 9: "paper-mode arcsin out of range", 99: "internal error",
 }
 STATUS_INTERNAL_ERROR = 99
-#: Library errors that carry no att.status of their own (SatfmuError's 99, "internal
-#: error"), by class name (satfmu.igrf imports numpy; only IGRF models load it): the
-#: date epoch + t outside the IGRF-14 validity is a parameter problem.
-STATUS_OF_ERROR = {"IGRFDateError": 8}
-
 
 class AttitudeDetermination(Fmi2Slave):
     """Separate-yaw (the paper's eq. 3) and TRIAD attitude from Earth sensor and magnetometer."""
@@ -34,7 +29,7 @@ class AttitudeDetermination(Fmi2Slave):
     #: Run-time packages beyond the standard library (the onboard IGRF models in
     #: satfmu.igrf import numpy); the build writes them to resources/requirements.txt.
     requirements = ("numpy>=1.24",)
-    state_attributes = ("_last_good", "_model_error")
+    state_attributes = ("_last_good", "_model_error", "_reported")
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -88,6 +83,7 @@ class AttitudeDetermination(Fmi2Slave):
 
         self._last_good = [0.0] * 6 + [1.0, 0.0, 0.0, 0.0]
         self._model_error = None
+        self._reported = STATUS_OK   # the last status a warning was logged for
         self._field = None
         self._epoch = 0.0
 
@@ -103,7 +99,6 @@ class AttitudeDetermination(Fmi2Slave):
             return str(exc)
 
     def update(self):
-        previous = self.att_status
         # Should anything below raise unexpectedly (the framework logs it), the outputs
         # say so: status 99, not valid.
         self.att_status, self.att_valid = STATUS_INTERNAL_ERROR, False
@@ -124,21 +119,20 @@ class AttitudeDetermination(Fmi2Slave):
                 v_N = (self.orbit_v_x, self.orbit_v_y, self.orbit_v_z)
                 a_O, lam = self._field.field_O(r_N, v_N, self._epoch + self.time)
                 self.att_geometry = det.geometry(a_O, lam)
-                bx, by, bz = b_B = (self.mag_B_x, self.mag_B_y, self.mag_B_z)
-                if bx * bx + by * by + bz * bz == math.inf and bx - bx == by - by == bz - bz == 0.0:
-                    # finite components whose |B|^2 overflows: the library would see a
-                    # zero unit vector and report the field along the vertical
-                    raise NonFiniteInputError(f"mag.B: expected a field whose norm is finite, "
-                                              f"got |B|^2 = inf T^2 for {b_B!r}")
+                b_B = (self.mag_B_x, self.mag_B_y, self.mag_B_z)
                 est = det.determine(self.es_pitch, self.es_roll, b_B, a_O, lam,
                                     self.yaw_mode, self.sigma_es, self.sigma_mag, self.geometry_min)
                 self._last_good = [*est[:6], *est.q]
                 self.att_yaw_sigma, self.triad_yaw_sigma = est.yaw_sigma, est.triad_yaw_sigma
             except SatfmuError as exc:
-                status, message = STATUS_OF_ERROR.get(type(exc).__name__, exc.status), str(exc)
-        if status != STATUS_OK and status != previous:
-            self.log(f"t = {self.time:g} s: solution invalid ({STATUS_TEXT[status]}): "
-                     f"{message or STATUS_TEXT[status]}", Fmi2Status.warning)
+                status, message = exc.status, str(exc)
+        # One warning per change of status, from initialisation on: outputs read in
+        # initialisation mode, before the inputs are connected, are worth none.
+        if self._initialized and status != self._reported:
+            self._reported = status
+            if status != STATUS_OK:
+                self.log(f"t = {self.time:g} s: solution invalid ({STATUS_TEXT[status]}): "
+                         f"{message or STATUS_TEXT[status]}", Fmi2Status.warning)
         (self.att_yaw, self.att_pitch, self.att_roll, self.triad_yaw, self.triad_pitch,
          self.triad_roll, self.att_q0, self.att_q1, self.att_q2, self.att_q3) = self._last_good
         self.att_status, self.att_valid = status, status == STATUS_OK

@@ -13,6 +13,7 @@ import math
 from typing import NamedTuple
 
 from .errors import (ArcsinDomainError, DegenerateGeometryError, InvalidParameterError,
+                     NonFiniteInputError,
                      PitchSingularityError, ZeroFieldError, require_finite)
 from .frames import cross, dot, norm, quat_from_euler321
 
@@ -259,6 +260,9 @@ def determine(pitch, roll, b_B, a_O, lam, mode=YAW_MODE_ATAN2, sigma_es=0.0,
     require_finite("es.pitch, es.roll", pitch, roll)
     require_finite("mag.B", *b_B)
     bn = norm(b_B)
+    if bn == math.inf:  # finite components whose square overflows (|B| ~ 1e300 T)
+        raise NonFiniteInputError(f"mag.B: expected a field whose norm is finite, got |B| = inf "
+                                  f"for {tuple(b_B)!r}")
     if bn < MIN_FIELD:
         raise ZeroFieldError(f"mag.B: expected |B| >= {MIN_FIELD:g} T, got {bn:g} T")
     if norm(a_O) < MIN_FIELD:

@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InvalidParameterError, NonFiniteInputError, SatfmuError
+from .errors import InvalidOrbitStateError, InvalidParameterError, NonFiniteInputError, SatfmuError
 
 #: Geomagnetic reference radius of the expansion [m].
 RADIUS = 6371.2e3
@@ -57,11 +57,15 @@ class IGRFDegreeError(InvalidParameterError):
     """The requested expansion degree is not an integer in 1..13."""
 
 
-class IGRFDateError(SatfmuError):
-    """The date is outside the validity range of the coefficient file."""
+class IGRFDateError(InvalidParameterError):
+    """The date is outside the validity range of the coefficient file.
+
+    An FMU meets it when its ``epoch`` parameter plus the time leaves 1900-2030: a
+    parameter problem (att.status 8).
+    """
 
 
-class IGRFPositionError(SatfmuError):
+class IGRFPositionError(InvalidOrbitStateError):
     """The position is the Earth's centre, where the expansion is singular."""
 
 

@@ -189,7 +189,7 @@ def check_huge_position(name):
 
 def check_huge_measured_field(name):
     run = bad_input(name, {"mag.B_y": -HUGE})
-    expect_invalid_held(run, name, r"mag\.B: expected a field whose norm is finite, got \|B\|\^2 = inf",
+    expect_invalid_held(run, name, r"mag\.B: expected a field whose norm is finite, got \|B\| = inf",
                         ad_status=3)
 
 
@@ -541,7 +541,7 @@ ROWS = [
         "flag false, held (att.status 7)", check_huge_position),
     Row("huge-measured-field", "1e300 in a measured field component", ("AttitudeDetermination",), "fmi2OK",
         "warning `solution invalid (non-finite input): mag.B: expected a field whose norm is finite, got "
-        "|B|^2 = inf T^2 for (...)`", "att.valid false, held, att.status 3",
+        "|B| = inf for (...)`", "att.valid false, held, att.status 3",
         check_huge_measured_field),
     Row("huge-true-field", "1e300 in a true field component", ("Magnetometer",), "fmi2OK",
         "warning `mag invalid: an axis is saturated (|B| >= saturation = 0.0001 T): (...)`",
@@ -679,6 +679,11 @@ def test_readme_table_is_the_tested_one():
                                         "python tests/fmu/test_misuse.py prints it")
 
 
-if __name__ == "__main__":
+if __name__ == "__main__":  # --update-readme rewrites README's table (make readme)
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-    print(render())
+    if "--update-readme" in sys.argv:
+        readme = ROOT / "README.md"
+        marker = re.compile(r"(<!-- misuse-table -->\n).*?(<!-- /misuse-table -->)", re.S)
+        readme.write_text(marker.sub(lambda m: m.group(1) + render() + "\n" + m.group(2), readme.read_text()))
+    else:
+        print(render())
