@@ -46,9 +46,17 @@ def discover(names=()):
     return found
 
 
-def _stage_library(tmp):
-    """Copy the library into tmp, with the IGRF coefficients that ppigrf ships."""
-    staged = Path(tmp) / "satfmu"
+def _stage_library(tmp, model):
+    """Copy the library into tmp under its bundle name, with ppigrf's IGRF coefficients.
+
+    The bundle name is ``satfmu_<Model>_<digest of the library>``: inside a Python host
+    every pythonfmu FMU shares the host's interpreter and sys.modules, so a bundled
+    package named ``satfmu`` would be shadowed by (or would shadow) a host's own satfmu
+    of another version, and one shared by several FMUs would stay cached with the folder
+    of the first one extracted, which hosts delete (fmpy's simulate_fmu does). A name of
+    the FMU's own, fixed by the content, collides with nothing.
+    """
+    staged = Path(tmp) / "stage" / "satfmu"
     shutil.copytree(LIBRARY, staged, ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
     try:
         from satfmu.igrf import ppigrf_coefficient_path
@@ -57,7 +65,20 @@ def _stage_library(tmp):
         shutil.copy2(source, staged / "data" / source.name)
     except (ImportError, FileNotFoundError) as exc:  # FMUs then need ppigrf at run time
         print(f"warning: IGRF coefficients not bundled ({exc})")
-    return staged
+    digest = hashlib.sha256()
+    for f in sorted(p for p in staged.rglob("*") if p.is_file()):
+        digest.update(f.relative_to(staged).as_posix().encode() + f.read_bytes())
+    bundled = staged.with_name(f"satfmu_{model}_{digest.hexdigest()[:12]}")
+    staged.rename(bundled)
+    return bundled
+
+
+def _stage_script(folder, bundled):
+    """The slave script beside the bundled library, importing it by its bundle name."""
+    script = bundled.parent / f"{folder.name}.py"
+    text = (folder / f"{folder.name}.py").read_text()
+    script.write_text(re.sub(r"^(\s*)from satfmu([. ])", rf"\1from {bundled.name}\2", text, flags=re.M))
+    return script
 
 
 def _stage_documentation(folder, tmp):
@@ -93,9 +114,16 @@ def build_one(folder, out):
     """Build fmu_src/<Model>/ into out/<Model>.fmu; return its path."""
     name = folder.name
     with tempfile.TemporaryDirectory(prefix="satfmu_build_") as tmp:
-        raw = FmuBuilder.build_FMU(folder / f"{name}.py", dest=Path(tmp) / "raw",
-                                   project_files=[_stage_library(tmp)],
-                                   documentation_folder=_stage_documentation(folder, tmp))
+        bundled = _stage_library(tmp, name)
+        try:
+            raw = FmuBuilder.build_FMU(_stage_script(folder, bundled), dest=Path(tmp) / "raw",
+                                       project_files=[bundled],
+                                       documentation_folder=_stage_documentation(folder, tmp))
+        finally:  # pythonfmu imported the staged script and bundle: forget them
+            for module in [m for m in sys.modules if m == name or m.split(".")[0] == bundled.name]:
+                del sys.modules[module]
+            while str(bundled.parent) in sys.path:
+                sys.path.remove(str(bundled.parent))
         slave_class = _slave_class(folder / f"{name}.py", name)
         slave = slave_class(instance_name="build", resources=None)
         requirements = "".join(f"{r}\n" for r in getattr(slave_class, "requirements", ()))

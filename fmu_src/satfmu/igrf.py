@@ -20,6 +20,7 @@ The expansion describes the field outside its sources: use it for r >= a; below
 that nothing is checked except the origin.
 """
 import math
+import sys
 import os
 from datetime import datetime, timezone
 from importlib.util import find_spec
@@ -96,9 +97,14 @@ def coefficient_file(path=None):
         name = "path" if path is not None else ENV_VAR
         raise IGRFCoefficientsNotFound(
             f"{name}: expected an IGRF .shc file, got missing {explicit}")
-    tried = [BUNDLED_COEFFICIENT_PATH]
-    if BUNDLED_COEFFICIENT_PATH.is_file():
-        return BUNDLED_COEFFICIENT_PATH
+    # Every directory of the package: an FMU re-extracted to a new folder (its old one
+    # deleted by the host) adds its folder to the package path (satfmu.fmi.slave).
+    package = sys.modules[__name__.rpartition(".")[0]]
+    tried = [Path(d) / "data" / COEFFICIENT_FILE_NAME for d in getattr(package, "__path__", ())]
+    tried = list(dict.fromkeys(tried + [BUNDLED_COEFFICIENT_PATH]))
+    for candidate in tried:
+        if candidate.is_file():
+            return candidate
     try:
         tried.append(ppigrf_coefficient_path())
         if tried[-1].is_file():

@@ -6,7 +6,7 @@ its pythonfmu runtime and the IGRF-14 coefficients in its resources/ folder.
 Every FMU runs in its own subprocess of that environment (isolated mode, a minimal
 environment, cwd outside the repository): instantiate, initialise (IGRF-14 where the
 FMU has it), a few steps, every Real output finite and the validity flag up; inside
-the subprocess ``satfmu`` and ``pythonfmu`` must resolve to the copies in that FMU's
+the subprocess the bundled ``satfmu_<Model>_<digest>`` and ``pythonfmu`` must resolve to the copies in that FMU's
 extracted resources/, and ``ppigrf`` must not be importable.
 
 Needs network access to PyPI (or a pip cache); a failed install is a failure.
@@ -116,8 +116,11 @@ for k in range(case["steps"] + 1):
 fmu.terminate()
 fmu.freeInstance()
 real = lambda path: None if path is None else os.path.realpath(str(path))
-satfmu = sys.modules.get("satfmu")
-igrf = sys.modules.get("satfmu.igrf")
+# the FMU's own library, bundled under a name of its own (satfmu_<Model>_<digest>)
+bundle = sorted(m for m in sys.modules if m.startswith("satfmu_") and "." not in m)
+satfmu = sys.modules.get(bundle[0]) if len(bundle) == 1 else None
+igrf = sys.modules.get(bundle[0] + ".igrf") if len(bundle) == 1 else None
+report["plain_satfmu_imported"] = "satfmu" in sys.modules
 report.update(
     prefix=real(sys.prefix), numpy=real(numpy.__file__), resources=real(folder) + "/resources/",
     satfmu=real(getattr(satfmu, "__file__", None)),
@@ -192,7 +195,9 @@ def test_every_fmu_runs_in_the_users_environment(user_python):
         assert report["pythonfmu"].startswith(report["resources"]), (label, report["pythonfmu"])
         assert not report["ppigrf_importable"], label
         if "IGRF" in label or "tilted" in label:
-            assert report["coefficients"].startswith(report["resources"] + "satfmu/data/"), label
+            assert report["coefficients"].startswith(report["resources"] + "satfmu_"), label
+            assert "/data/" in report["coefficients"], label
+        assert not report["plain_satfmu_imported"], label   # nothing to shadow a host's satfmu
         assert report["finite"] and report["n_reals"] > 0, label
         assert report["flags"] == [True] * (STEPS + 1), (label, report["flags"], report["warnings"])
         assert report["log"] == [], (label, report["log"])

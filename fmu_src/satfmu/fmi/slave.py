@@ -31,6 +31,8 @@ What the framework owns, so that each model only fills a few hooks:
 import copy
 import ctypes
 import math
+import os
+import sys
 
 import pythonfmu
 from pythonfmu import Boolean, Fmi2Causality, Fmi2Variability, Integer, Real, String
@@ -47,6 +49,26 @@ def _an(cls):
     return f"{'an' if cls.__name__[0] in 'AEIOU' else 'a'} {cls.__name__}"
 
 
+def _keep_library_importable(resources):
+    """Put this instance's copy of the library first on the library's package paths.
+
+    In a Python host all pythonfmu FMUs share sys.modules: an FMU's library package
+    (satfmu_<Model>_<digest>), once imported from the first extraction of that FMU,
+    stays cached with that folder as its path. Hosts delete extraction folders (fmpy's
+    simulate_fmu does), so for the next instance a module imported later (the IGRF
+    model is imported only when chosen) or a data file would be looked for in a folder
+    that is gone. Each instance adds its own live folder.
+    """
+    top = __name__.split(".")[0]  # satfmu, or satfmu_<Model>_<digest> inside an FMU
+    if not resources or not os.path.isdir(os.path.join(resources, top)):
+        return
+    for name, module in list(sys.modules.items()):
+        if (name == top or name.startswith(top + ".")) and hasattr(module, "__path__"):
+            folder = os.path.join(resources, *name.split("."))
+            if os.path.isdir(folder) and folder not in module.__path__:
+                module.__path__.insert(0, folder)
+
+
 class Fmi2Slave(pythonfmu.Fmi2Slave):
     """Base of satfmu FMUs. Hooks: ``check_parameters``, ``update``, ``advance``."""
 
@@ -55,6 +77,7 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
+        _keep_library_importable(kwargs.get("resources"))
         self.meta = {}          # name -> {"unit", "depends"}; read by the build
         self._attr = {}         # value reference -> attribute name
         self._readable = {Real: {}, Integer: {}, Boolean: {}, String: {}}  # per type: vr -> attr
