@@ -9,7 +9,7 @@ from satfmu import determination as det
 from satfmu.errors import (STATUS_EARTH_SENSOR_INVALID, STATUS_MAGNETOMETER_INVALID,
                            STATUS_OK, SatfmuError)
 from satfmu.field_models import PAPER_DIPOLE, FieldModel, parse_epoch
-from satfmu.fmi.slave import INPUT, OUTPUT, PARAMETER, Fmi2Slave, Fmi2Status
+from satfmu.fmi.slave import INPUT, OUTPUT, PARAMETER, Fmi2Slave
 
 STATUS_TEXT = {
     0: "ok", 1: "Earth sensor invalid (es.valid false)", 2: "magnetometer invalid (mag.valid false)",
@@ -29,7 +29,7 @@ class AttitudeDetermination(Fmi2Slave):
     #: Run-time packages beyond the standard library (the onboard IGRF models in
     #: satfmu.igrf import numpy); the build writes them to resources/requirements.txt.
     requirements = ("numpy>=1.24",)
-    state_attributes = ("_last_good", "_model_error", "_reported")
+    state_attributes = ("_last_good", "_model_error")
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -83,7 +83,6 @@ class AttitudeDetermination(Fmi2Slave):
 
         self._last_good = [0.0] * 6 + [1.0, 0.0, 0.0, 0.0]
         self._model_error = None
-        self._reported = STATUS_OK   # the last status a warning was logged for
         self._field = None
         self._epoch = 0.0
 
@@ -103,10 +102,6 @@ class AttitudeDetermination(Fmi2Slave):
         # say so: status 99, not valid.
         self.att_status, self.att_valid = STATUS_INTERNAL_ERROR, False
         status, message = STATUS_OK, None
-        if self._field is None and self._model_error is None:
-            # Outputs read in initialisation mode (libcosim does, with inputs set) are
-            # computed from the parameters as they stand, checked here, silently.
-            self.check_parameters()
         if self._model_error is not None or self._field is None:
             status, message = 8, self._model_error or "parameters not checked yet"
         elif not self.es_valid:
@@ -126,13 +121,8 @@ class AttitudeDetermination(Fmi2Slave):
                 self.att_yaw_sigma, self.triad_yaw_sigma = est.yaw_sigma, est.triad_yaw_sigma
             except SatfmuError as exc:
                 status, message = exc.status, str(exc)
-        # One warning per change of status, from initialisation on: outputs read in
-        # initialisation mode, before the inputs are connected, are worth none.
-        if self._initialized and status != self._reported:
-            self._reported = status
-            if status != STATUS_OK:
-                self.log(f"t = {self.time:g} s: solution invalid ({STATUS_TEXT[status]}): "
-                         f"{message or STATUS_TEXT[status]}", Fmi2Status.warning)
+        self.report(status or None, message or STATUS_TEXT[status],
+                    f"solution invalid ({STATUS_TEXT[status]})")
         (self.att_yaw, self.att_pitch, self.att_roll, self.triad_yaw, self.triad_pitch,
          self.triad_roll, self.att_q0, self.att_q1, self.att_q2, self.att_q3) = self._last_good
         self.att_status, self.att_valid = status, status == STATUS_OK

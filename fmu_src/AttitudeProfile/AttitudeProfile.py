@@ -52,8 +52,6 @@ class AttitudeProfile(Fmi2Slave):
             return str(exc)
 
     def update(self):
-        if not self._initialized:  # initial values in initialisation mode: current parameters
-            self.check_parameters()
         angles = (0.0, 0.0, 0.0) if self._profile is None else self._profile.angles(self.time)
         self.truth_yaw, self.truth_pitch, self.truth_roll = angles
         self.truth_q0, self.truth_q1, self.truth_q2, self.truth_q3 = quat_from_euler321(*angles)

@@ -6,7 +6,7 @@ limits: readme.md beside this file.
 import math
 
 from satfmu.errors import InvalidParameterError, SatfmuError
-from satfmu.fmi.slave import INPUT, OUTPUT, PARAMETER, Fmi2Slave, Fmi2Status
+from satfmu.fmi.slave import INPUT, OUTPUT, PARAMETER, Fmi2Slave
 from satfmu.sensors import EarthSensor as Sensor
 
 INPUTS = ("truth.pitch", "truth.roll")
@@ -22,7 +22,7 @@ class EarthSensor(Fmi2Slave):
     #: Run-time packages beyond the standard library (the noise generator in
     #: satfmu.noise imports numpy); the build writes them to resources/requirements.txt.
     requirements = ("numpy>=1.24",)
-    state_attributes = ("_last", "_problem")
+    state_attributes = ("_last",)
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -42,7 +42,6 @@ class EarthSensor(Fmi2Slave):
         d("fov_limit", math.radians(30.0), PARAMETER, "field-of-view half-width: valid while the true "
           "abs(pitch) and abs(roll) <= fov_limit, 0 < fov_limit <= pi", "rad")
         self._last = [0.0, 0.0]
-        self._problem = None
         self._sensor = None
 
     def check_parameters(self):
@@ -53,8 +52,6 @@ class EarthSensor(Fmi2Slave):
             return str(exc)
 
     def update(self):
-        if not self._initialized:  # initial values in initialisation mode: current parameters
-            self.check_parameters()
         kind = message = None
         try:
             if self._sensor is None:
@@ -67,10 +64,6 @@ class EarthSensor(Fmi2Slave):
                                                 f"> fov_limit = {math.degrees(self.fov_limit):g} deg)")
         except SatfmuError as exc:
             kind, message = type(exc).__name__, str(exc)
-        if self._initialized:
-            if kind is not None and kind != self._problem:
-                self.log(f"t = {self.time:g} s: es invalid, holding the last measurement: {message}",
-                         Fmi2Status.warning)
-            self._problem = kind
+        self.report(kind, message, "es invalid, holding the last measurement")
         self.es_pitch, self.es_roll = self._last
         self.es_valid = kind is None

@@ -5,7 +5,7 @@ limits: readme.md beside this file.
 """
 from satfmu.errors import InvalidParameterError, SatfmuError
 from satfmu.field_models import PAPER_DIPOLE, FieldModel, parse_epoch
-from satfmu.fmi.slave import INPUT, OUTPUT, PARAMETER, Fmi2Slave, Fmi2Status
+from satfmu.fmi.slave import INPUT, OUTPUT, PARAMETER, Fmi2Slave
 from satfmu.frames import mat_vec, orbital_frame
 
 
@@ -19,7 +19,7 @@ class GeomagneticField(Fmi2Slave):
     #: Run-time packages beyond the standard library (the IGRF models in satfmu.igrf
     #: import numpy); the build writes them to resources/requirements.txt.
     requirements = ("numpy>=1.24",)
-    state_attributes = ("_last", "_problem")
+    state_attributes = ("_last",)
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -43,7 +43,6 @@ class GeomagneticField(Fmi2Slave):
         d("epoch", "2025-01-01T00:00:00Z", PARAMETER, "UTC date-time (ISO 8601) of FMU time 0, "
           "for IGRF and Earth rotation")
         self._last = [0.0] * 6
-        self._problem = None
         self._field = None
         self._epoch = 0.0
 
@@ -56,8 +55,6 @@ class GeomagneticField(Fmi2Slave):
             return str(exc)
 
     def update(self):
-        if not self._initialized:  # initial values in initialisation mode: current parameters
-            self.check_parameters()
         kind = message = None
         try:
             if self._field is None:
@@ -69,11 +66,7 @@ class GeomagneticField(Fmi2Slave):
             self._last = [*mat_vec(C_ON, b_N), *b_N]
         except SatfmuError as exc:
             kind, message = type(exc).__name__, str(exc)
-        if self._initialized:
-            if kind is not None and kind != self._problem:
-                self.log(f"t = {self.time:g} s: field invalid, holding the last value: {message}",
-                         Fmi2Status.warning)
-            self._problem = kind
+        self.report(kind, message, "field invalid, holding the last value")
         (self.field_B_O_x, self.field_B_O_y, self.field_B_O_z,
          self.field_B_N_x, self.field_B_N_y, self.field_B_N_z) = self._last
         self.field_valid = kind is None

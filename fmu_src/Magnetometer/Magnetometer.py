@@ -5,7 +5,7 @@ Thin wrapper: variables and library calls only. Equations, interface table and
 limits: readme.md beside this file.
 """
 from satfmu.errors import InvalidParameterError, SatfmuError
-from satfmu.fmi.slave import INPUT, OUTPUT, PARAMETER, Fmi2Slave, Fmi2Status
+from satfmu.fmi.slave import INPUT, OUTPUT, PARAMETER, Fmi2Slave
 from satfmu.sensors import Magnetometer as Sensor
 
 AXES = "xyz"
@@ -21,7 +21,7 @@ class Magnetometer(Fmi2Slave):
     #: Run-time packages beyond the standard library (the noise generator in
     #: satfmu.noise imports numpy); the build writes them to resources/requirements.txt.
     requirements = ("numpy>=1.24",)
-    state_attributes = ("_last", "_problem")
+    state_attributes = ("_last",)
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -48,7 +48,6 @@ class Magnetometer(Fmi2Slave):
         d("quantum", 0.0, PARAMETER, "quantisation step: each axis is rounded to a multiple of it "
           "(0 = off), >= 0", "T")
         self._last = [0.0, 0.0, 0.0]
-        self._problem = None
         self._sensor = None
 
     def check_parameters(self):
@@ -62,8 +61,6 @@ class Magnetometer(Fmi2Slave):
             return str(exc)
 
     def update(self):
-        if not self._initialized:  # initial values in initialisation mode: current parameters
-            self.check_parameters()
         kind = message = None
         try:
             if self._sensor is None:
@@ -77,9 +74,6 @@ class Magnetometer(Fmi2Slave):
                                               f"{self.saturation:g} T): {b}")
         except SatfmuError as exc:
             kind, message = type(exc).__name__, str(exc)
-        if self._initialized:
-            if kind is not None and kind != self._problem:
-                self.log(f"t = {self.time:g} s: mag invalid: {message}", Fmi2Status.warning)
-            self._problem = kind
+        self.report(kind, message, "mag invalid")
         self.mag_B_x, self.mag_B_y, self.mag_B_z = self._last
         self.mag_valid = kind is None

@@ -59,8 +59,6 @@ class Orbit(Fmi2Slave):
                     f"(< 5e102 m), got {self.altitude!r}")
 
     def update(self):
-        if not self._initialized:  # initial values in initialisation mode: current parameters
-            self.check_parameters()
         if self._orbit is None:
             r, v, u, inc, radius = (0.0,) * 3, (0.0,) * 3, 0.0, 0.0, 0.0
         else:

@@ -88,6 +88,7 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
         self._dirty = True
         self._initialized = False
         self._terminated = False
+        self._problem = None    # the kind of problem last reported (see report)
         self.time = 0.0
 
     # -- declaration ------------------------------------------------------------
@@ -215,7 +216,23 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
 
     def _refresh(self):
         self._dirty = False
+        if not self._initialized:
+            # initial values read in initialisation mode (libcosim does): from the
+            # parameters as they stand, checked silently (the error is logged at exit)
+            self._guard(self.check_parameters)
         self._guard(self.update)
+
+    def report(self, problem, message, what):
+        """Log a warning when the kind of problem changes (problem None: no problem).
+
+        One warning per change, not per step, and none in initialisation mode, where
+        the inputs are not yet connected. ``what`` says what the FMU does about it.
+        """
+        if not self._initialized:
+            return
+        if problem is not None and problem != self._problem:
+            self.log(f"t = {self.time:g} s: {what}: {message}", Fmi2Status.warning)
+        self._problem = problem
 
     def _get(self, cls, vrs):
         attr = self._readable[cls]
@@ -277,7 +294,7 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
     def _get_fmu_state(self):
         names = list(self._attr.values()) + list(self.state_attributes)
         state = {n: copy.deepcopy(getattr(self, n)) for n in names}
-        state.update(time=self.time, _initialized=self._initialized)
+        state.update(time=self.time, _initialized=self._initialized, _problem=self._problem)
         return state
 
     def _set_fmu_state(self, state):
