@@ -24,11 +24,7 @@ class AttitudeDetermination(Fmi2Slave):
 
     description = ("Attitude determination from an Earth sensor (pitch, roll) and a three-axis "
                    "magnetometer (yaw): separate-yaw algorithm and TRIAD side by side")
-    author = "satfmu"
-    version = "0.1.0"
-    #: Run-time packages beyond the standard library (the onboard IGRF models in
-    #: satfmu.igrf import numpy); the build writes them to resources/requirements.txt.
-    requirements = ("numpy>=1.24",)
+    requirements = ("numpy>=1.24",)  # the IGRF models (satfmu.igrf) import numpy
     state_attributes = ("_last_good", "_model_error")
 
     def __init__(self, **kwargs):

@@ -19,8 +19,6 @@ class AttitudeProfile(Fmi2Slave):
 
     description = ("True attitude (body relative to orbital frame, 3-2-1 Euler angles and q_BO): "
                    "constant angles plus an optional sinusoid per angle")
-    author = "satfmu"
-    version = "0.1.0"
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)

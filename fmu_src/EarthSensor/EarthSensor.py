@@ -17,11 +17,7 @@ class EarthSensor(Fmi2Slave):
 
     description = ("Earth (horizon) sensor: pitch and roll of the body relative to the orbital "
                    "frame with bias and reproducible white noise; valid while the Earth is in view")
-    author = "satfmu"
-    version = "0.1.0"
-    #: Run-time packages beyond the standard library (the noise generator in
-    #: satfmu.noise imports numpy); the build writes them to resources/requirements.txt.
-    requirements = ("numpy>=1.24",)
+    requirements = ("numpy>=1.24",)  # satfmu.noise imports numpy
     state_attributes = ("_last",)
 
     def __init__(self, **kwargs):

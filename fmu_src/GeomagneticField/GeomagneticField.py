@@ -14,11 +14,7 @@ class GeomagneticField(Fmi2Slave):
 
     description = ("Geomagnetic field at the satellite (truth environment): paper dipole, tilted "
                    "dipole or IGRF-14, in ECI and in the orbital frame")
-    author = "satfmu"
-    version = "0.1.0"
-    #: Run-time packages beyond the standard library (the IGRF models in satfmu.igrf
-    #: import numpy); the build writes them to resources/requirements.txt.
-    requirements = ("numpy>=1.24",)
+    requirements = ("numpy>=1.24",)  # the IGRF models (satfmu.igrf) import numpy
     state_attributes = ("_last",)
 
     def __init__(self, **kwargs):

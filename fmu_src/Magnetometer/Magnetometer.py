@@ -16,11 +16,7 @@ class Magnetometer(Fmi2Slave):
 
     description = ("Three-axis magnetometer: the true field rotated into body axes with scale "
                    "factors, misalignment, bias, reproducible white noise, saturation, quantisation")
-    author = "satfmu"
-    version = "0.1.0"
-    #: Run-time packages beyond the standard library (the noise generator in
-    #: satfmu.noise imports numpy); the build writes them to resources/requirements.txt.
-    requirements = ("numpy>=1.24",)
+    requirements = ("numpy>=1.24",)  # satfmu.noise imports numpy
     state_attributes = ("_last",)
 
     def __init__(self, **kwargs):

@@ -16,8 +16,6 @@ class Orbit(Fmi2Slave):
 
     description = ("Circular Keplerian orbit, closed form in time (exact at every communication "
                    "point), optional J2 secular drift of RAAN and argument of latitude")
-    author = "satfmu"
-    version = "0.1.0"
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)

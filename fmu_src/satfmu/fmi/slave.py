@@ -38,6 +38,8 @@ import pythonfmu
 from pythonfmu import Boolean, Fmi2Causality, Fmi2Variability, Integer, Real, String
 from pythonfmu.enums import Fmi2Initial, Fmi2Status
 
+from .. import __version__
+
 INPUT, OUTPUT, PARAMETER = Fmi2Causality.input, Fmi2Causality.output, Fmi2Causality.parameter
 _TYPES = {float: Real, int: Integer, bool: Boolean, str: String}
 _incref = ctypes.pythonapi.Py_IncRef
@@ -72,6 +74,11 @@ def _keep_library_importable(resources):
 class Fmi2Slave(pythonfmu.Fmi2Slave):
     """Base of satfmu FMUs. Hooks: ``check_parameters``, ``update``, ``advance``."""
 
+    author = "satfmu"
+    version = __version__
+    #: Run-time packages beyond the standard library and the bundled library
+    #: (pip requirement strings); the build writes them to resources/requirements.txt.
+    requirements = ()
     #: Extra attributes (beyond declared variables) that belong to the FMU state.
     state_attributes = ()
 
