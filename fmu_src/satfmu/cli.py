@@ -63,6 +63,8 @@ def _run(args):
     try:
         rows = system.run(args.stop_time, args.step, record=record, algorithm=args.algorithm,
                           output=args.out)
+    except (SystemStructureError, ValueError) as exc:
+        sys.exit(f"satfmu run: {exc}")
     finally:
         system.close()
     print(f"{len(rows)} rows x {len(record)} variables" + (f" -> {args.out}" if args.out else ""))

@@ -69,12 +69,15 @@ def separate_yaw(b_B, a_O, pitch, roll, mode=YAW_MODE_ATAN2):
     mu2 = b_B[2] * sph - b_B[1] * cph
     den = cth * g
     s = (mu1 * a_O[1] + mu2 * a_O[0] * cth) / den
-    if mode == YAW_MODE_PAPER:
-        if not -1.0 <= s <= 1.0:
-            raise ArcsinDomainError(
-                f"paper-mode yaw: expected |sin(yaw)| <= 1 from eq. 3, got {s:.6g}")
-        return math.asin(s)
     c = (mu1 * a_O[0] - mu2 * a_O[1] * cth) / den
+    if mode == YAW_MODE_PAPER:
+        # arcsin answers only for |yaw| < 90 deg: outside, it returns the mirror angle
+        # 180 deg - yaw as if valid, so the companion cos(yaw) < 0 is refused too
+        if not -1.0 <= s <= 1.0 or c < 0.0:
+            raise ArcsinDomainError(
+                f"paper-mode yaw: expected |sin(yaw)| <= 1 and cos(yaw) >= 0 (|yaw| < 90 deg, "
+                f"arcsin's range) from eq. 3, got sin = {s:.6g}, cos = {c:.6g}")
+        return math.asin(s)
     return math.atan2(s, c)
 
 
@@ -173,7 +176,7 @@ def predicted_yaw_sigma(b_B, a_O, pitch, roll, sigma_B, sigma_es, algorithm="sep
     pitch, roll : float, Earth-sensor angles [rad].
     sigma_B : float, magnetometer white noise per axis [T].
     sigma_es : float, Earth-sensor noise per angle [rad].
-    algorithm : "separate" (eq. 3, atan2 mode) or "triad".
+    algorithm : "separate" (eq. 3, atan2 mode), "paper" (eq. 3, arcsin mode) or "triad".
 
     Notes
     -----
@@ -183,17 +186,19 @@ def predicted_yaw_sigma(b_B, a_O, pitch, roll, sigma_B, sigma_es, algorithm="sep
     w = sin phi b_y + cos phi b_z, for TRIAD (the measured one). Then
     d yaw = (P d mu2 - mu2 d P) / (P^2 + mu2^2), and independent errors add in
     quadrature. At zero pitch and roll TRIAD's result is Shuster & Oh's
-    sqrt(sigma_mag^2 + sigma_es^2 cos^2 gamma) / sin gamma (a test shows it).
+    sqrt(sigma_mag^2 + sigma_es^2 cos^2 gamma) / sin gamma (a test shows it). The
+    paper's arcsin reads yaw from sin psi = (a_y0 P + a_x0 mu2) / g alone, so
+    d yaw = (a_y0 dP + a_x0 d mu2) / (g cos psi): magnitude errors count too.
     """
     trig = (math.sin(pitch), math.cos(pitch), math.sin(roll), math.cos(roll))
-    return _yaw_sigma(b_B, a_O, trig, sigma_B, sigma_es, algorithm == "triad")
+    return _yaw_sigma(b_B, a_O, trig, sigma_B, sigma_es, algorithm)
 
 
-def _yaw_sigma(b_B, a_O, trig, sigma_B, sigma_es, triad_mode):
+def _yaw_sigma(b_B, a_O, trig, sigma_B, sigma_es, algorithm):
     sth, cth, sph, cph = trig
     mu2 = b_B[2] * sph - b_B[1] * cph
-    w = sph * b_B[1] + cph * b_B[2]
-    if triad_mode:
+    w = sph * b_B[1] + cph * b_B[2]            # d mu2 / d phi
+    if algorithm == "triad":
         P = cth * b_B[0] + sth * w
         grad_b2 = 1.0                       # |grad_b P|^2: a unit vector
         dP_dth, dP_dph = -sth * b_B[0] + cth * w, -sth * mu2
@@ -201,10 +206,18 @@ def _yaw_sigma(b_B, a_O, trig, sigma_B, sigma_es, triad_mode):
         P = (b_B[0] + a_O[2] * sth) / cth
         grad_b2 = 1.0 / (cth * cth)
         dP_dth, dP_dph = a_O[2] + P * sth / cth, 0.0
-    D = P * P + mu2 * mu2
     # grad_b mu2 = (0, -cos phi, sin phi) is a unit vector orthogonal to grad_b P.
-    var_B = (P * P + mu2 * mu2 * grad_b2) * sigma_B * sigma_B
-    var_es = ((mu2 * dP_dth) ** 2 + (P * w - mu2 * dP_dph) ** 2) * sigma_es * sigma_es
+    if algorithm == "paper":
+        ax, ay = a_O[0], a_O[1]
+        g = ax * ax + ay * ay
+        s = (P * ay + mu2 * ax) / g
+        D = g * math.sqrt(max(0.0, 1.0 - s * s))
+        var_B = (ay * ay * grad_b2 + ax * ax) * sigma_B * sigma_B
+        var_es = ((ay * dP_dth) ** 2 + (ax * w) ** 2) * sigma_es * sigma_es
+    else:
+        D = P * P + mu2 * mu2
+        var_B = (P * P + mu2 * mu2 * grad_b2) * sigma_B * sigma_B
+        var_es = ((mu2 * dP_dth) ** 2 + (P * w - mu2 * dP_dph) ** 2) * sigma_es * sigma_es
     num = math.sqrt(var_B + var_es)
     return MAX_YAW_SIGMA if num >= MAX_YAW_SIGMA * D else num / D
 
@@ -274,7 +287,8 @@ def determine(pitch, roll, b_B, a_O, lam, mode=YAW_MODE_ATAN2, sigma_es=0.0,
     yaw = separate_yaw(b_B, a_O, pitch, roll, mode)
     t_yaw = triad_vertical(b_B, a_O, pitch, roll)[0]
     trig = (math.sin(pitch), math.cos(pitch), math.sin(roll), math.cos(roll))
-    sigma = _yaw_sigma(b_B, a_O, trig, sigma_mag, sigma_es, False)
-    t_sigma = _yaw_sigma(b_B, a_O, trig, sigma_mag, sigma_es, True)
+    sigma = _yaw_sigma(b_B, a_O, trig, sigma_mag, sigma_es,
+                       "paper" if mode == YAW_MODE_PAPER else "separate")
+    t_sigma = _yaw_sigma(b_B, a_O, trig, sigma_mag, sigma_es, "triad")
     return Estimate(yaw, pitch, roll, t_yaw, pitch, roll,
                     quat_from_euler321(yaw, pitch, roll), g, sigma, t_sigma)

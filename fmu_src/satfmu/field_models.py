@@ -17,8 +17,9 @@ MODEL_NAMES = {PAPER_DIPOLE: "paper dipole", TILTED_DIPOLE: "tilted dipole (IGRF
 
 def parse_epoch(text):
     """Unix time [s] of an ISO 8601 date-time (UTC if no zone is given)."""
-    try:
-        t = datetime.fromisoformat(text.strip())
+    try:  # a trailing "Z" (UTC) is accepted by fromisoformat only from Python 3.11 on
+        text = text.strip()
+        t = datetime.fromisoformat(text[:-1] + "+00:00" if text.endswith(("Z", "z")) else text)
     except (ValueError, AttributeError) as exc:
         raise InvalidParameterError(
             f"epoch: expected an ISO 8601 date-time such as 2025-01-01T00:00:00Z, got {text!r}") from exc

@@ -91,19 +91,29 @@ def _solve(b_B, a_O, sth, cth, sph, cph, mode=det.YAW_MODE_ATAN2):
         P_sep = (bx + az * sth) / cth       # = mu1 / cos th
         g = ax * ax + ay * ay
         s = (P_sep * ay + mu2 * ax) / g
-        if mode == det.YAW_MODE_PAPER:
-            yaw = np.where(np.abs(s) <= 1.0, np.arcsin(np.clip(s, -1.0, 1.0)), np.nan)
+        c = (P_sep * ax - mu2 * ay) / g
+        if mode == det.YAW_MODE_PAPER:  # arcsin's range only: |yaw| < 90 deg
+            yaw = np.where((np.abs(s) <= 1.0) & (c >= 0.0), np.arcsin(np.clip(s, -1.0, 1.0)), np.nan)
         else:
-            yaw = np.arctan2(s, (P_sep * ax - mu2 * ay) / g)
+            yaw = np.arctan2(s, c)
     t_yaw = np.arctan2(P_triad * ay + mu2 * ax, P_triad * ax - mu2 * ay)
     return yaw, t_yaw, mu2, w, P_sep, P_triad
 
 
-def _yaw_sigma(P, mu2, w, grad_b2, dP_dth, dP_dph, sigma_B, sigma_es):
+def _yaw_sigma(P, mu2, w, grad_b2, dP_dth, dP_dph, sigma_B, sigma_es, paper_a=None):
+    """See determination._yaw_sigma; paper_a = (a_x0, a_y0) for the arcsin mode."""
     with np.errstate(divide="ignore", invalid="ignore"):
-        D = P * P + mu2 * mu2
-        num = np.sqrt((P * P + mu2 * mu2 * grad_b2) * sigma_B ** 2
-                      + ((mu2 * dP_dth) ** 2 + (P * w - mu2 * dP_dph) ** 2) * sigma_es ** 2)
+        if paper_a is not None:
+            ax, ay = paper_a
+            g = ax * ax + ay * ay
+            s = (P * ay + mu2 * ax) / g
+            D = g * np.sqrt(np.maximum(0.0, 1.0 - s * s))
+            num = np.sqrt((ay * ay * grad_b2 + ax * ax) * sigma_B ** 2
+                          + ((ay * dP_dth) ** 2 + (ax * w) ** 2) * sigma_es ** 2)
+        else:
+            D = P * P + mu2 * mu2
+            num = np.sqrt((P * P + mu2 * mu2 * grad_b2) * sigma_B ** 2
+                          + ((mu2 * dP_dth) ** 2 + (P * w - mu2 * dP_dph) ** 2) * sigma_es ** 2)
         return np.where(num >= det.MAX_YAW_SIGMA * D, det.MAX_YAW_SIGMA, num / D)
 
 
@@ -123,7 +133,8 @@ def determine(pitch, roll, b_B, a_O, lam, mode=det.YAW_MODE_ATAN2, sigma_es=0.0,
     yaw, t_yaw, mu2, w, P_sep, P_triad = _solve(b_B, a_O, sth, cth, sph, cph, mode)
     with np.errstate(divide="ignore", invalid="ignore"):
         sigma = _yaw_sigma(P_sep, mu2, w, 1.0 / cth ** 2, a_O[:, 2] + P_sep * sth / cth, 0.0,
-                           sigma_mag, sigma_es)
+                           sigma_mag, sigma_es,
+                           (a_O[:, 0], a_O[:, 1]) if mode == det.YAW_MODE_PAPER else None)
     t_sigma = _yaw_sigma(P_triad, mu2, w, 1.0, -sth * b_B[:, 0] + cth * w, -sth * mu2,
                          sigma_mag, sigma_es)
     bn2 = np.einsum("ij,ij->i", b_B, b_B)

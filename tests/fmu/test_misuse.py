@@ -438,6 +438,11 @@ for path in sys.argv[2:]:
              "setBoolean": (s.setBoolean, [unknown], [True]), "setString": (s.setString, [unknown], ["x"]),
              "getInteger of a Real": (s.getInteger, [real_out]), "setReal of an output": (s.setReal, [real_out], [1.0])}
     r = report[path] = {"unknown": {}, "after_fatal": []}
+    fixed = next(v for v in md.modelVariables if v.causality == "parameter" and v.type == "Real")
+    n = len(fmu.log)
+    r["set_fixed"] = (status(s.setReal, [fixed.valueReference], [1.0]), fmu.log[n:], fixed.name)
+    gc.collect()
+    r["after_set_fixed"] = [status(s.getReal, [real_out]), status(fmu.step, 0.0, 1.0)]
     for label, (call, *args) in calls.items():
         n = len(fmu.log)
         r["unknown"][label] = (status(call, *args), fmu.log[n:])
@@ -495,6 +500,15 @@ def check_unknown_value_reference(name, report):
         assert got == "fatal" and len(log) == 1 and log[0][0] == "fatal", (label, got, log)
         assert re.fullmatch(fatal_pattern(call, "KeyError", text, vr), log[0][1]), (label, log[0][1])
     assert r["after_fatal"] == ["ok"] * 6            # still usable, and the process lives on
+
+
+def check_set_fixed_parameter(name, report):
+    r = report[name]
+    got, log, parameter = r["set_fixed"]
+    assert got == "fatal" and len(log) == 1 and log[0][0] == "fatal", (got, log)
+    assert f"expected a tunable variable after exitInitializationMode, got the fixed parameter(s) " \
+           f"['{parameter}']" in log[0][1] and "nothing was set" in log[0][1], log[0][1]
+    assert r["after_set_fixed"] == ["ok", "ok"]      # the instance goes on
 
 
 def check_set_after_terminate(name, report):
@@ -625,6 +639,11 @@ ROWS = [
         "`RuntimeError('setReal: expected a call before fmi2Terminate, got one after (value references [0]); "
         "nothing was set')`", "nothing set; get, reset, a new initialisation and freeInstance work",
         check_set_after_terminate, fatal=True),
+    Row("set-fixed-parameter", "set a fixed parameter after exitInitializationMode", ALL,
+        "fmi2Fatal (pythonfmu 0.7.0 cannot fail a set otherwise)",
+        "fatal `... RuntimeError(\"setReal: expected a tunable variable after exitInitializationMode, got "
+        "the fixed parameter(s) ['altitude'] (FMI 2.0: fixed parameters are set before); nothing was set\")`",
+        "nothing set; get and doStep go on with the initialised values", check_set_fixed_parameter, fatal=True),
     Row("get-after-terminate", "get after terminate", ALL, "fmi2OK", "none (FMI 2.0 allows it)",
         "the values at termination", check_get_after_terminate),
     Row("unknown-vr", "unknown value reference: get or set of each type, get of another type, set of an "

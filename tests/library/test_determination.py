@@ -144,6 +144,9 @@ def test_prediction_reduces_to_shuster_at_level_attitude(u_deg, inc_deg):
     (dict(a_O=dipole.paper_dipole_O(math.pi / 2, math.pi / 2, LAM)), DegenerateGeometryError, "geometry"),
     # yaw 90 deg with a 10 % magnetometer scale error: eq. 3 gives sin(yaw) = 1.1
     (dict(yaw_true=deg(90), scale=1.1, mode=det.YAW_MODE_PAPER), ArcsinDomainError, "sin"),
+    # yaw 120 deg: arcsin alone would return 60 deg; the companion cos < 0 refuses it
+    (dict(yaw_true=deg(120), mode=det.YAW_MODE_PAPER), ArcsinDomainError, "cos"),
+    (dict(yaw_true=deg(-150), mode=det.YAW_MODE_PAPER), ArcsinDomainError, "90 deg"),
 ])
 def test_bad_input_raises_specific_error(kwargs, error, match):
     a_O = kwargs.get("a_O", dipole.paper_dipole_O(0.3, deg(51.6), LAM))
@@ -195,3 +198,21 @@ def test_optimal_two_vector_matches_scipy_weighted_align_vectors():
         R, _ = Rotation.align_vectors([[0, 0, 1], a_O[k] / np.linalg.norm(a_O[k])],
                                       [z_B[k], b_B[k] / bn], weights=w)
         np.testing.assert_allclose([yaw[k], p[k], r[k]], R.as_euler("ZYX"), atol=1e-9)
+
+
+@pytest.mark.parametrize("yaw_deg", [5.0, 60.0, -70.0])
+@pytest.mark.parametrize("u_deg,inc_deg", [(30, 51.6), (200, 97.5)])
+def test_paper_mode_sigma_matches_monte_carlo(yaw_deg, u_deg, inc_deg):
+    """arcsin reads yaw from sin alone: its error grows as 1/cos(yaw) (20,000 samples, 5 %)."""
+    n, rng = 20000, np.random.default_rng(99)
+    yaw, pitch, roll, s_es, s_B = deg(yaw_deg), deg(3), deg(4), deg(0.05), 100e-9
+    a_O = np.tile(dipole.paper_dipole_O(deg(u_deg), deg(inc_deg), LAM), (n, 1))
+    b_true = np.array(F.mat_vec(F.dcm_from_euler321(yaw, pitch, roll), a_O[0]))
+    out = V.determine(pitch + rng.normal(0, s_es, n), roll + rng.normal(0, s_es, n),
+                      b_true + rng.normal(0, s_B, (n, 3)), a_O, np.full(n, LAM),
+                      det.YAW_MODE_PAPER, sigma_es=s_es, sigma_mag=s_B)
+    assert (out["status"] == 0).all()
+    rms = np.sqrt(np.mean((out["yaw"] - yaw) ** 2))
+    predicted = det.predicted_yaw_sigma(tuple(b_true), tuple(a_O[0]), pitch, roll, s_B, s_es, "paper")
+    assert rms == pytest.approx(predicted, rel=0.05)
+    assert np.median(out["yaw_sigma"]) == pytest.approx(predicted, rel=0.02)

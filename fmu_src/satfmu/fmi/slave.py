@@ -95,6 +95,7 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
         self._dirty = True
         self._initialized = False
         self._terminated = False
+        self._fixed = set()     # value references of fixed parameters
         self._problem = None    # the kind of problem last reported (see report)
         self.time = 0.0
 
@@ -130,6 +131,8 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
             self._inputs.append(name)
         elif causality == PARAMETER:
             self._parameters.append(attr)
+            if variability == Fmi2Variability.fixed:
+                self._fixed.add(var.value_reference)
         if cls is Real and unit is None:
             raise ValueError(f"{name}: every Real needs a unit")
         self.meta[name] = {"unit": unit, "depends": depends}
@@ -257,6 +260,12 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
             raise self._to_host(RuntimeError(
                 f"set{cls.__name__}: expected a call before fmi2Terminate, got one after "
                 f"(value references {list(vrs)}); nothing was set"))
+        if self._initialized and not self._fixed.isdisjoint(vrs):
+            names = [self.vars[vr].name for vr in vrs if vr in self._fixed]
+            raise self._to_host(RuntimeError(
+                f"set{cls.__name__}: expected a tunable variable after exitInitializationMode, got "
+                f"the fixed parameter(s) {names} (FMI 2.0: fixed parameters are set before); "
+                "nothing was set"))
         attr = self._writable[cls]
         try:
             for vr, value in zip(vrs, values):
