@@ -116,3 +116,13 @@ def test_wrong_call_order_and_step_size_are_refused_not_fatal(ad):
             ad.step(0.0, dt)
     ad.step(0.0, 1.0)                                       # still usable
     assert any("step size" in msg for _, msg in ad.log)
+
+
+def test_step_from_another_time_than_the_fmus_is_refused(ad):
+    ad.initialize(start_time=0.0)
+    ad.step(0.0, 1.0)
+    with pytest.raises(FMICallException, match="discard"):
+        ad.step(1000.0, 1.0)                                # the FMU is at t = 1 s
+    assert ad.log[-1] == ("discard", "doStep: expected currentCommunicationPoint = 1.0 s, the end "
+                                     "of the last step, but was 1000.0 s")
+    ad.step(1.0, 1.0)                                       # from its own time it goes on

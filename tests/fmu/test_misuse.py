@@ -411,6 +411,20 @@ def check_step_size(name):
     fmu.close()
 
 
+def check_communication_point(name):
+    fmu = instance(name)
+    fmu.initialize()
+    fmu.set(**good_inputs(name))
+    assert status(fmu.step, 0.0, 1.0) == "ok"
+    before = outputs(fmu)
+    assert status(fmu.step, 1000.0, 1.0) == "discard"             # the FMU is at t = 1 s
+    assert fmu.log[-1] == ("discard", "doStep: expected currentCommunicationPoint = 1.0 s, the end "
+                                      "of the last step, but was 1000.0 s")
+    assert outputs(fmu) == before
+    assert status(fmu.step, 1.0, 1.0) == "ok"                     # from its own time it goes on
+    fmu.close()
+
+
 # -- the fatal rows: in a subprocess ----------------------------------------------------------
 FATAL_SCRIPT = r'''
 import gc, json, sys
@@ -442,7 +456,7 @@ for path in sys.argv[2:]:
     n = len(fmu.log)
     r["set_fixed"] = (status(s.setReal, [fixed.valueReference], [1.0]), fmu.log[n:], fixed.name)
     gc.collect()
-    r["after_set_fixed"] = [status(s.getReal, [real_out]), status(fmu.step, 0.0, 1.0)]
+    r["after_set_fixed"] = [status(s.getReal, [real_out])]
     for label, (call, *args) in calls.items():
         n = len(fmu.log)
         r["unknown"][label] = (status(call, *args), fmu.log[n:])
@@ -508,7 +522,7 @@ def check_set_fixed_parameter(name, report):
     assert got == "fatal" and len(log) == 1 and log[0][0] == "fatal", (got, log)
     assert f"expected a tunable variable after exitInitializationMode, got the fixed parameter(s) " \
            f"['{parameter}']" in log[0][1] and "nothing was set" in log[0][1], log[0][1]
-    assert r["after_set_fixed"] == ["ok", "ok"]      # the instance goes on
+    assert r["after_set_fixed"] == ["ok"]            # the instance goes on (it steps on below)
 
 
 def check_set_after_terminate(name, report):
@@ -643,7 +657,7 @@ ROWS = [
         "fmi2Fatal (pythonfmu 0.7.0 cannot fail a set otherwise)",
         "fatal `... RuntimeError(\"setReal: expected a tunable variable after exitInitializationMode, got "
         "the fixed parameter(s) ['altitude'] (FMI 2.0: fixed parameters are set before); nothing was set\")`",
-        "nothing set; get and doStep go on with the initialised values", check_set_fixed_parameter, fatal=True),
+        "nothing set; the instance goes on with the initialised values", check_set_fixed_parameter, fatal=True),
     Row("get-after-terminate", "get after terminate", ALL, "fmi2OK", "none (FMI 2.0 allows it)",
         "the values at termination", check_get_after_terminate),
     Row("unknown-vr", "unknown value reference: get or set of each type, get of another type, set of an "
@@ -656,6 +670,10 @@ ROWS = [
     Row("step-size", "step size 0, negative, NaN or Inf", ALL, "fmi2Discard",
         "discard `doStep: expected a step size > 0 s, got 0.0`",
         "time does not advance, outputs unchanged; the next good step runs", check_step_size),
+    Row("communication-point", "doStep from another time than the end of the last step", ALL,
+        "fmi2Discard", "discard `doStep: expected currentCommunicationPoint = 1.0 s, the end of the last "
+        "step, but was 1000.0 s`", "time does not advance, outputs unchanged; a step from the FMU's "
+        "time (or after restoring an FMU state) runs", check_communication_point),
 ]
 
 

@@ -180,6 +180,11 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
         if not (step_size > 0.0 and math.isfinite(step_size)):
             self.log(f"doStep: expected a step size > 0 s, got {step_size!r}", Fmi2Status.discard)
             return False
+        if abs(current_time - self.time) > 1e-9 * max(1.0, abs(self.time)):
+            # (a rollback restores self.time with the FMU state, so it steps on from there)
+            self.log(f"doStep: expected currentCommunicationPoint = {self.time!r} s, the end of "
+                     f"the last step, but was {current_time!r} s", Fmi2Status.discard)
+            return False
         if self._guard(self.advance, current_time, step_size) is False:
             return False
         self.time = current_time + step_size
