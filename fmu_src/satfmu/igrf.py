@@ -202,12 +202,15 @@ class IGRFModel:
                                              / math.factorial(n + m)) if m <= n else 0.0
                                    for m in range(degree + 1)] for n in range(degree + 1)])
         self._t = math.nan
+        self._node = None  # date node (multiple of DATE_TOLERANCE) of the cached coefficients
 
     def coefficients_at(self, decimal_year):
         """Schmidt semi-normalised (g, h) [T], each (degree+1, degree+1) indexed [n, m].
 
-        Cached: recomputed only when the date has moved by more than DATE_TOLERANCE
-        (1e-3 yr, field error <= 0.3 nT) since the last computation.
+        Evaluated at the date rounded to a multiple of DATE_TOLERANCE (1e-3 yr = 8.8 h;
+        field error <= 0.15 nT at the fastest secular variation, 300 nT/yr) and cached:
+        a pure function of the date, so an FMU's outputs do not depend on its history
+        (FMU state rollbacks, other step sizes and masters give the same numbers).
 
         Raises
         ------
@@ -216,8 +219,10 @@ class IGRFModel:
         if not self.valid_from <= decimal_year <= self.valid_to:
             raise IGRFDateError(f"decimal_year: expected {self.valid_from} <= date <= "
                                 f"{self.valid_to} (IGRF validity), got {decimal_year!r}")
-        if abs(decimal_year - self._t) > DATE_TOLERANCE or self._t != self._t:
-            self._update(decimal_year)
+        node = round(decimal_year / DATE_TOLERANCE)
+        if node != self._node:
+            self._update(node * DATE_TOLERANCE)
+            self._node = node
         return self._gh
 
     def _update(self, t):
@@ -246,6 +251,9 @@ class IGRFModel:
                 c[2, ix[n + 1, m]] += (n - m + 1) * (G - 1j * H)
         self._t, self._gh, self._c = t, (g, h), c
         self._cl = tuple(c[i].tolist() for i in range(3))
+        v = np.array([g[1, 1], h[1, 1], g[1, 0]])
+        b0 = float(np.linalg.norm(v))
+        self._moment = (RADIUS ** 3 * b0, v / b0)
 
     def field_ecef(self, x, y, z, decimal_year):
         """Field at an Earth-fixed position, pure ``math`` (the FMU path).
@@ -269,7 +277,7 @@ class IGRFModel:
         Z_nm = (2n-1)/(n-m) z a/r^2 Z_n-1,m - (n+m-1)/(n-m) a^2/r^2 Z_n-2,m, Z_00 = a/r.
         """
         if not (self.valid_from <= decimal_year <= self.valid_to
-                and abs(decimal_year - self._t) <= DATE_TOLERANCE):
+                and round(decimal_year / DATE_TOLERANCE) == self._node):
             self.coefficients_at(decimal_year)
         r2 = x * x + y * y + z * z
         if not 0.0 < r2 < _INF:
@@ -342,10 +350,8 @@ class IGRFModel:
         pole; -u_E is the northern geomagnetic pole (80.8 N, 72.8 W in 2025). The
         degree-1 field is B = m [3 (u.rhat) rhat - u] / r^3.
         """
-        g, h = self.coefficients_at(decimal_year)
-        v = np.array([g[1, 1], h[1, 1], g[1, 0]])
-        b0 = float(np.linalg.norm(v))
-        return RADIUS ** 3 * b0, v / b0
+        self.coefficients_at(decimal_year)
+        return self._moment
 
     @staticmethod
     def _position_error(r, r2, name="x, y, z"):

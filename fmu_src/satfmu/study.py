@@ -39,7 +39,7 @@ import numpy as np
 from . import noise, vectorized
 from .determination import YAW_MODE_ATAN2
 from .errors import InvalidParameterError
-from .igrf import IGRFModel, decimal_year, gmst
+from .igrf import DATE_TOLERANCE, IGRFModel, decimal_year, gmst
 from .field_models import IGRF, PAPER_DIPOLE, TILTED_DIPOLE, parse_epoch
 from .orbit import MU_EARTH, R_REF, j2_rates
 from .sensors import CHANNEL_ES, CHANNEL_MAG
@@ -171,16 +171,18 @@ def _field_N(model, degree, moment, r_N, unix_time):
     r_E = np.column_stack([c * r_N[:, 0] + s * r_N[:, 1], -s * r_N[:, 0] + c * r_N[:, 1], r_N[:, 2]])
     b_E = np.empty_like(r_E)
     years = np.array([decimal_year(t) for t in unix_time])
-    for year in np.unique(np.round(years, 3)):  # the FMU's cache step: 1e-3 year
-        sel = np.round(years, 3) == year
+    nodes = np.round(years / DATE_TOLERANCE)   # the model's date grid, as in the FMUs
+    for node in np.unique(nodes):
+        sel = nodes == node
         b_E[sel] = igrf.field_ecef_array(r_E[sel], years[sel][0])
     return np.column_stack([c * b_E[:, 0] - s * b_E[:, 1], s * b_E[:, 0] + c * b_E[:, 1], b_E[:, 2]])
 
 
 def _lam(model, moment, radius, unix_time):
     if model == PAPER_DIPOLE:
-        return moment / radius ** 3
-    return IGRFModel(degree=1).dipole_moment(decimal_year(unix_time[0]))[0] / radius ** 3
+        return np.full(len(unix_time), moment / radius ** 3)
+    igrf = IGRFModel(degree=1)
+    return np.array([igrf.dipole_moment(decimal_year(t))[0] for t in unix_time]) / radius ** 3
 
 
 def _as_type(value, kind):
@@ -244,7 +246,7 @@ def simulate_vectorized(params, duration, step):
     onboard = p["AD.onboard_field_model"]
     unix_ad = parse_epoch(p["AD.epoch"]) + t
     a_O = np.einsum("nij,nj->ni", C_ON, _field_N(onboard, p["AD.igrf_degree"], p["AD.dipole_moment"], r_N, unix_ad))
-    lam = np.full(len(t), _lam(onboard, p["AD.dipole_moment"], radius, unix_ad))
+    lam = _lam(onboard, p["AD.dipole_moment"], radius, unix_ad)
     out = vectorized.determine(pitch_m, roll_m, b, a_O, lam, p["AD.yaw_mode"], p["AD.sigma_es"],
                                p["AD.sigma_mag"], p["AD.geometry_min"])
     valid = (out["status"] == 0) & es_valid & ~saturated

@@ -20,6 +20,7 @@ from satfmu import frames as F
 from satfmu.field_models import FieldModel
 from satfmu.fmi.host import FmuInstance
 from satfmu.fmi.slave import INPUT, OUTPUT, PARAMETER, Fmi2Slave
+from satfmu.orbit import CircularOrbit
 from conftest import ROOT, fmu_path
 
 DT = 10.0          # communication step [s]
@@ -337,3 +338,31 @@ def test_short_soak_resident_memory_stays_flat(ad_path):
     assert (bool(valid), status) == (True, 0)           # and the FMU still solves
     assert result["growth"] < 5e6, (f"RSS grew {result['growth'] / 1e6:.2f} MB over "
                                     f"{result['steps'] - 5_000} steps after warm-up")
+
+
+def test_igrf_field_replays_bit_identically_after_a_rollback():
+    """IGRF coefficients on a fixed date grid: a restored state replays the same bits
+    across several grid dates (1e-3 yr = 31,557 s; here 40 steps of 1000 s)."""
+    fmu = FmuInstance(fmu_path("GeomagneticField"), "igrf-rollback")
+    fmu.initialize(field_model=3)
+    orbit = CircularOrbit(500e3, math.radians(51.6))
+    names = ["field.B_N_x", "field.B_N_y", "field.B_N_z", "field.valid"]
+
+    def run(k0, k1):
+        rows = []
+        for k in range(k0, k1):
+            r, v, _ = orbit.state(1000.0 * k)
+            fmu.set(**dict(zip([f"orbit.{q}_{a}" for q in "rv" for a in "xyz"], [*r, *v])))
+            rows.append(fmu.get(*names))
+            fmu.step(1000.0 * k, 1000.0)
+        return rows
+
+    run(0, 20)
+    state = fmu.slave.getFMUstate()
+    first = run(20, 60)
+    fmu.slave.setFMUstate(state)
+    again = run(20, 60)
+    fmu.slave.freeFMUstate(state)
+    fmu.close()
+    assert all(row[3] for row in first)
+    assert again == first

@@ -295,23 +295,24 @@ def test_field_eci_is_ecef_field_rotated_by_gmst(model):
 # --- cache ------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("year", [1942.0, 2025.5])
-def test_cache_error_bound(year):
-    # Within DATE_TOLERANCE the cached coefficients are reused; the resulting field
-    # error must stay below the documented 0.3 nT (1942: the largest SV of IGRF-14).
-    cached = IGRFModel()
-    g0 = cached.coefficients_at(year)
-    later = year + 0.99 * igrf.DATE_TOLERANCE
-    assert cached.coefficients_at(later) is g0
-    fresh = IGRFModel()
+def test_date_grid_is_history_free_and_its_error_bounded(year):
+    # Coefficients are taken at the date rounded to a multiple of DATE_TOLERANCE: the
+    # field is a pure function of the date (an FMU's state rollback replays it exactly),
+    # and adjacent grid dates differ by <= 0.3 nT, so rounding errs by <= 0.15 nT
+    # (1942: the largest secular variation of IGRF-14).
+    tol = igrf.DATE_TOLERANCE
+    node = round(year / tol) * tol
     r, colat, lon = grid()
     pos = r[:, None] * spherical_to_ecef(colat, lon)[0]
-    err = np.array([np.subtract(cached.field_ecef(*p, later), fresh.field_ecef(*p, later))
-                    for p in pos])
-    assert np.max(np.linalg.norm(err, axis=1)) <= 0.3 * NT
-    assert cached.coefficients_at(year + 1.01 * igrf.DATE_TOLERANCE) is not g0
-    # The scalar path's own cache check: a step beyond the tolerance recomputes exactly.
-    step = year + 10 * igrf.DATE_TOLERANCE
-    assert cached.field_ecef(*pos[5], step) == fresh.field_ecef(*pos[5], step)
+    walked = IGRFModel()
+    walked.coefficients_at(node - 5 * tol)          # a different history ...
+    fresh = IGRFModel()
+    for p in pos:                                   # ... the same numbers, bit for bit
+        assert walked.field_ecef(*p, node + 0.49 * tol) == fresh.field_ecef(*p, node + 0.49 * tol)
+        assert fresh.field_ecef(*p, node + 0.49 * tol) == fresh.field_ecef(*p, node)
+    step = np.array([np.subtract(fresh.field_ecef(*p, node + tol), fresh.field_ecef(*p, node))
+                     for p in pos])
+    assert 0.0 < np.max(np.linalg.norm(step, axis=1)) <= 0.3 * NT
 
 
 # --- properties -------------------------------------------------------------------------
