@@ -17,7 +17,6 @@ class EarthSensor(Fmi2Slave):
 
     description = ("Earth (horizon) sensor: pitch and roll of the body relative to the orbital "
                    "frame with bias and reproducible white noise; valid while the Earth is in view")
-    requirements = ("numpy>=1.24",)  # satfmu.noise imports numpy
     state_attributes = ("_last",)
 
     def __init__(self, **kwargs):

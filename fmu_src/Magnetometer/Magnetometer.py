@@ -16,7 +16,6 @@ class Magnetometer(Fmi2Slave):
 
     description = ("Three-axis magnetometer: the true field rotated into body axes with scale "
                    "factors, misalignment, bias, reproducible white noise, saturation, quantisation")
-    requirements = ("numpy>=1.24",)  # satfmu.noise imports numpy
     state_attributes = ("_last",)
 
     def __init__(self, **kwargs):

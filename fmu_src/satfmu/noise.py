@@ -21,7 +21,6 @@ a sample's magnitude is at most sqrt(-2 ln 2^-53) = 8.57.
 import math
 from functools import lru_cache
 
-import numpy as np
 
 MASK64 = 0xFFFFFFFFFFFFFFFF
 GAMMA = 0x9E3779B97F4A7C15      # SplitMix64 increment (golden ratio * 2^64, odd)
@@ -70,6 +69,7 @@ def gaussian(seed, t, channel=0):
 
 
 def _mix64_array(z):
+    import numpy as np  # the vectorised twin only: the FMU step path needs no numpy
     z = (z ^ (z >> np.uint64(30))) * np.uint64(_M1)
     z = (z ^ (z >> np.uint64(27))) * np.uint64(_M2)
     return z ^ (z >> np.uint64(31))
@@ -88,6 +88,7 @@ def gaussian_array(seed, t, channel=0):
     (N,) float array; equal to ``[gaussian(seed, ti, channel) for ti in t]`` up to
     the last-bit differences between numpy's and libm's log and cos.
     """
+    import numpy as np
     ticks = np.rint(np.asarray(t, dtype=float) * TICKS_PER_SECOND).astype(np.int64).view(np.uint64)
     with np.errstate(over="ignore"):  # uint64 arithmetic wraps modulo 2^64, as intended
         s = np.uint64(stream_key(seed, channel)) + ticks * np.uint64(2) * np.uint64(GAMMA)

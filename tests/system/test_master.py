@@ -94,3 +94,14 @@ def test_bad_record_name_and_step(perfect):
         perfect.run(stop_time=10.0, step=1.0, record=["AD.att.nothing"])
     with pytest.raises(ValueError, match="multiple of step"):
         perfect.run(stop_time=10.5, step=1.0)
+
+
+def test_loop_is_refused_when_running_gauss_seidel_on_a_system_loaded_for_jacobi(fmus, tmp_path):
+    path = mutated(tmp_path, r'startElement="Field" startConnector="field.B_O_x"',
+                   'startElement="Magnetometer" startConnector="mag.B_x"')
+    system = System.load(path, fmu_dir=ROOT / "models", algorithm="jacobi")   # no loop check: fine
+    try:
+        with pytest.raises(SystemStructureError, match="algebraic loop"):
+            system.run(stop_time=10.0, step=1.0, algorithm="gauss-seidel")
+    finally:
+        system.close()

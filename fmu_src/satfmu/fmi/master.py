@@ -96,8 +96,9 @@ class _Node:
 class System:
     """A loaded, checked system; see the module docstring."""
 
-    def __init__(self, nodes, order, source):
+    def __init__(self, nodes, order, source, algorithm="gauss-seidel"):
         self.nodes, self.order, self.source = nodes, order, source
+        self.algorithm = algorithm  # the default of run(); checked at load
 
     # -- loading and checking ----------------------------------------------------------
     @classmethod
@@ -164,7 +165,7 @@ class System:
         order = cls._order(nodes, algorithm, problems)
         if problems:
             raise SystemStructureError(ssd_path, problems)
-        system = cls(nodes, order, ssd_path)
+        system = cls(nodes, order, ssd_path, algorithm)
         system._plan()
         return system
 
@@ -340,19 +341,24 @@ class System:
         for setter, vrs, refs in node.in_calls:
             setter(vrs, [src.out_values[kind][i] for src, kind, i in refs])
 
-    def run(self, stop_time, step, record=(), start_time=0.0, algorithm="gauss-seidel",
+    def run(self, stop_time, step, record=(), start_time=0.0, algorithm=None,
             progress=None, output=None):
         """Run fixed-step from start_time to stop_time [s]; return a numpy structured array.
 
         record : names "Component.variable" (outputs) to record at every communication
             point, including t = start_time; the array has a field "time" first.
+        algorithm : "gauss-seidel" or "jacobi"; default: the one the system was loaded for
+            (another one is checked for algebraic loops first).
         progress : show a progress bar (None: only if the run lasts over ~3 s).
         output : a CSV path to write the result to as well.
         """
         names = list(record)
         problems = []
+        algorithm = algorithm or self.algorithm
         if algorithm not in ("gauss-seidel", "jacobi"):
             problems.append(f"algorithm: expected 'gauss-seidel' or 'jacobi', got {algorithm!r}")
+        elif algorithm != self.algorithm:  # loaded for the other one: check loops again
+            self._order(self.nodes, algorithm, problems)
         for full in names:
             comp, _, var = full.partition(".")
             node = self.nodes.get(comp)
