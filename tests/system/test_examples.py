@@ -30,6 +30,22 @@ def test_paper_figures_cosimulation_equals_library(tmp_path):
         np.testing.assert_allclose(r["sep"][ok], e_sep, atol=1e-9)      # degrees
         np.testing.assert_allclose(r["triad"][ok], e_triad, atol=1e-9)
         assert 0.5 < np.abs(r["triad"][ok]).max() < 5.0                 # a 5 % error shows
+    # and TRIAD's numbers once more from scratch: scipy's align_vectors (vertical exact) on
+    # the scaled field, eq. 2 written out here, no satfmu code on this side
+    from scipy.spatial.transform import Rotation
+    yaw, pitch, roll = np.radians(paper_figures.TRUE_ANGLES)
+    C_BO = Rotation.from_euler("ZYX", [yaw, pitch, roll]).as_matrix().T
+    z_B = C_BO @ [0.0, 0.0, 1.0]
+    for (axis, inc), r in results.items():
+        i = np.radians(inc)
+        for k in np.flatnonzero(r["valid"])[::6]:
+            u = r["u"][k]
+            a_O = np.array([np.cos(u) * np.sin(i), np.cos(i), -2 * np.sin(u) * np.sin(i)])
+            b_B = C_BO @ a_O
+            b_B["xyz".index(axis)] *= 1.05
+            R, _ = Rotation.align_vectors([[0, 0, 1], a_O], [z_B, b_B], weights=[np.inf, 1])
+            expected = np.degrees(np.angle(np.exp(1j * (R.as_euler("ZYX")[0] - yaw))))
+            assert r["triad"][k] == pytest.approx(expected, abs=1e-9)
     assert (tmp_path / "fig2_yaw_error_scale_x.png").stat().st_size > 10_000
     assert (tmp_path / "fig3_yaw_error_scale_y.png").stat().st_size > 10_000
     assert len(paper_figures.summary(results)) == 5

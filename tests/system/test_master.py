@@ -105,3 +105,8 @@ def test_loop_is_refused_when_running_gauss_seidel_on_a_system_loaded_for_jacobi
             system.run(stop_time=10.0, step=1.0, algorithm="gauss-seidel")
     finally:
         system.close()
+
+
+def test_components_on_different_epochs_are_warned_about(fmus):
+    with pytest.warns(UserWarning, match="epochs differ"):
+        System.load(SSD, parameters={"AD.epoch": "2025-06-01T00:00:00Z"}).close()

@@ -59,14 +59,24 @@ def test_dask_equals_serial_and_resume_skips_finished_chunks(tmp_path):
 
 
 def test_failed_runs_are_recorded_and_the_study_goes_on(tmp_path):
-    # a negative altitude is refused by the Orbit FMU for the runs that draw it
-    study = small_study(tmp_path, '\n"Orbit.altitude" = { dist = "choice", values = [500e3, -1.0] }\n')
+    # a yaw mode that is no integer fails the run that draws it (in set_parameters)
+    study = small_study(tmp_path, '\n"AD.yaw_mode" = { dist = "choice", values = [2, "two"] }\n')
     rows = run_study(study, tmp_path / "out", scheduler="serial", progress=False)
     assert len(rows) == 8
+    bad = [r for r in rows if r["param:AD.yaw_mode"] == "two"]
+    good = [r for r in rows if r["param:AD.yaw_mode"] == 2]
+    assert bad and good
+    assert all(r["status"] == "failed" and "ValueError" in r["error"] and math.isnan(r["triad_rms_deg"])
+               for r in bad)
+    assert all(r["status"] == "ok" and r["triad_rms_deg"] > 0 for r in good)
+
+
+def test_an_invalid_orbit_is_a_run_with_no_valid_sample(tmp_path):
+    # a negative altitude: the Orbit FMU refuses it, nothing downstream is ever valid
+    study = small_study(tmp_path, '\n"Orbit.altitude" = { dist = "choice", values = [500e3, -1.0] }\n')
+    rows = run_study(study, tmp_path / "out", scheduler="serial", progress=False)
     bad = [r for r in rows if r["param:Orbit.altitude"] < 0]
-    good = [r for r in rows if r["param:Orbit.altitude"] > 0]
-    assert bad and good and all(r["status"] == "ok" for r in good)
-    assert all(r["invalid_fraction"] == 1.0 or r["status"] == "failed" for r in bad)
+    assert bad and all(r["status"] == "ok" and r["invalid_fraction"] == 1.0 for r in bad)
 
 
 def test_fast_path_agrees_with_the_fmu_path(tmp_path):

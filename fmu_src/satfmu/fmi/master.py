@@ -34,6 +34,7 @@ mismatch, an input with two sources, or (Gauss-Seidel) an algebraic loop through
 direct feedthrough.
 """
 import tempfile
+import warnings
 import zipfile
 from pathlib import Path
 
@@ -165,6 +166,10 @@ class System:
         order = cls._order(nodes, algorithm, problems)
         if problems:
             raise SystemStructureError(ssd_path, problems)
+        epochs = {n.name: n.parameters.get("epoch", n.vars["epoch"].start) for n in nodes.values()
+                  if "epoch" in n.vars}
+        if len(set(epochs.values())) > 1:  # truth and onboard on different clocks: a model error
+            warnings.warn(f"{ssd_path}: the components' epochs differ: {epochs}", stacklevel=2)
         system = cls(nodes, order, ssd_path, algorithm)
         system._plan()
         return system
