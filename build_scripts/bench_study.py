@@ -27,29 +27,31 @@ SSD = ROOT / "models" / "satellite.ssd"
 STUDY = ROOT / "examples" / "studies" / "sensor_grade.toml"
 
 
-def bench_dask(runs, tmp):
+def bench_dask(runs, tmp, repeats=3):
+    """Seconds of the study: serially in this process, and on a LocalCluster of 2 worker
+    processes (with start-up; then warm, workers already holding the loaded system);
+    repeats, best of each: this machine's timings vary by ~10 % run to run."""
     from dask.distributed import LocalCluster
     study = Study.load(STUDY)
     study.runs = runs
-    times = {}
-    t0 = time.perf_counter()
-    run_study(study, Path(tmp) / "serial", scheduler="serial", progress=False)
-    times["serial"] = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    run_study(study, Path(tmp) / "local", scheduler="local", workers=2, progress=False)
-    times["local"] = time.perf_counter() - t0
+    best = {"serial": float("inf"), "local": float("inf"), "warm": float("inf"), "fast": float("inf")}
+
+    def timed(key, **kwargs):
+        out = Path(tempfile.mkdtemp(dir=tmp))
+        t0 = time.perf_counter()
+        run_study(study, out, progress=False, **kwargs)
+        best[key] = min(best[key], time.perf_counter() - t0)
+
+    for _ in range(repeats):  # no cluster alive meanwhile: its scheduler would share our GIL
+        timed("serial", scheduler="serial")
+        timed("fast", scheduler="serial", fast=True)
+    timed("local", scheduler="local", workers=2)                  # start-up included, once
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-        t0 = time.perf_counter()   # a running cluster (e.g. --scheduler ADDRESS): no start-up
-        run_study(study, Path(tmp) / "running", scheduler=cluster.scheduler_address, progress=False)
-        times["running"] = time.perf_counter() - t0
-        t0 = time.perf_counter()   # the same workers again: FMUs already extracted and loaded
-        run_study(study, Path(tmp) / "warm", scheduler=cluster.scheduler_address, progress=False)
-        times["warm"] = time.perf_counter() - t0
-    fast_out = Path(tmp) / "fast"
-    t0 = time.perf_counter()
-    run_study(study, fast_out, scheduler="serial", fast=True, progress=False)
-    times["fast"] = time.perf_counter() - t0
-    return study, times
+        timed("warm", scheduler=cluster.scheduler_address)       # first pass loads the workers
+        best["warm"] = float("inf")
+        for _ in range(repeats):
+            timed("warm", scheduler=cluster.scheduler_address)
+    return study, best
 
 
 def time_engine(engine, steps, tmp):
@@ -93,7 +95,7 @@ def bench_engines(steps, repeats=2):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--runs", type=int, default=600, help="runs of the sensor_grade study")
+    p.add_argument("--runs", type=int, default=300, help="runs of the sensor_grade study")
     p.add_argument("--steps", type=int, default=5677, help="macro steps of 1 s for the engines")
     p.add_argument("--engine", help=argparse.SUPPRESS)  # internal: time one engine, print seconds
     args = p.parse_args(argv)
@@ -108,8 +110,6 @@ def main(argv=None):
     print(f"  serial, FMU path          {t['serial']:7.2f} s  {args.runs / t['serial']:7.1f} runs/s")
     print(f"  Dask, 2 worker processes  {t['local']:7.2f} s  {args.runs / t['local']:7.1f} runs/s"
           f"  speed-up {t['serial'] / t['local']:.2f}x (cluster start-up included)")
-    print(f"  Dask, running cluster     {t['running']:7.2f} s  {args.runs / t['running']:7.1f} runs/s"
-          f"  speed-up {t['serial'] / t['running']:.2f}x (workers load the system in the run)")
     print(f"  Dask, warm workers        {t['warm']:7.2f} s  {args.runs / t['warm']:7.1f} runs/s"
           f"  speed-up {t['serial'] / t['warm']:.2f}x (target >= 1.8x; a long study's steady state)")
     print(f"  serial, vectorised path   {t['fast']:7.2f} s  {args.runs / t['fast']:7.1f} runs/s"
