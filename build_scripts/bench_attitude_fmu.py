@@ -141,7 +141,7 @@ def main(argv=None):
     p.add_argument("--samples", type=int, default=20000)
     args = p.parse_args(argv)
     best = bench_fmu(args.exchanges)
-    print(f"FMU exchange (set 11 Real + 2 Boolean, doStep, get 13 Real + 1 Boolean + 1 Integer):")
+    print("FMU exchange (set 11 Real + 2 Boolean, doStep, get 13 Real + 1 Boolean + 1 Integer):")
     print(f"  trivial pythonfmu feedthrough   {best['trivial'] * 1e6:8.1f} us")
     print(f"  AttitudeDetermination           {best['ad'] * 1e6:8.1f} us")
     print(f"  ratio AttitudeDetermination / trivial = {best['ad'] / best['trivial']:.2f}x (target <= 1.3x)")

@@ -14,7 +14,6 @@ On a cluster: start `dask scheduler` on one machine and `dask worker tcp://host:
 the GIL), with satfmu installed and the FMUs built at the same path (or pass --fmu-dir
 via the Python API), then give the scheduler's address as --scheduler.
 """
-import math
 from pathlib import Path
 
 import numpy as np

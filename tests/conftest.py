@@ -19,6 +19,12 @@ def fmu_path(name):
     return path
 
 
+@pytest.fixture(scope="session")
+def fmus():
+    """{name: path} of every FMU under fmu_src/, built if missing (the system's FMUs)."""
+    return {name: fmu_path(name) for name in SOURCES}
+
+
 @pytest.fixture(params=SOURCES)
 def any_fmu(request):
     """Every FMU whose source folder exists under fmu_src/ (parametrised)."""

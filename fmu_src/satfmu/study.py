@@ -40,7 +40,7 @@ from . import noise, vectorized
 from .determination import YAW_MODE_ATAN2
 from .errors import InvalidParameterError
 from .igrf import DATE_TOLERANCE, IGRFModel, decimal_year, gmst
-from .field_models import IGRF, PAPER_DIPOLE, TILTED_DIPOLE, parse_epoch
+from .field_models import PAPER_DIPOLE, TILTED_DIPOLE, parse_epoch
 from .orbit import MU_EARTH, R_REF, j2_rates
 from .sensors import CHANNEL_ES, CHANNEL_MAG
 

@@ -1,7 +1,6 @@
 """Orbit, GeomagneticField, AttitudeProfile, EarthSensor and Magnetometer FMUs driven through
 fmpy's FMU2Slave, against the library and independent computations."""
 import math
-import re
 
 import numpy as np
 import pytest
@@ -10,12 +9,11 @@ from scipy.spatial.transform import Rotation
 from satfmu import dipole, frames as F
 from satfmu.field_models import parse_epoch
 from satfmu.fmi.host import FmuInstance
-from satfmu.fmi.interface import markdown_table
 from satfmu.igrf import IGRFModel
 from satfmu.noise import gaussian
 from satfmu.orbit import MU_EARTH, R_REF, j2_rates
 from satfmu.sensors import CHANNEL_ES, CHANNEL_MAG, Magnetometer
-from conftest import ROOT, fmu_path
+from conftest import fmu_path
 
 AXES = "xyz"
 R_OUT = [f"orbit.r_{a}" for a in AXES]

@@ -4,20 +4,14 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import ROOT, fmu_path
+from conftest import ROOT
 
 sys.path.insert(0, str(ROOT / "examples"))
 import own_loop  # noqa: E402
 import paper_figures  # noqa: E402
 import realistic_day  # noqa: E402
 
-MODELS = ["Orbit", "GeomagneticField", "AttitudeProfile", "EarthSensor", "Magnetometer",
-          "AttitudeDetermination"]
-
-
-@pytest.fixture(scope="module", autouse=True)
-def fmus():
-    return [fmu_path(m) for m in MODELS]
+pytestmark = pytest.mark.usefixtures("fmus")  # conftest: every FMU, built if missing
 
 
 def test_paper_figures_cosimulation_equals_library(tmp_path):

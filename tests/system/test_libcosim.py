@@ -11,11 +11,9 @@ import pytest
 
 from satfmu.fmi.libcosim import run_libcosim
 from satfmu.fmi.master import System, SystemStructureError
-from conftest import ROOT, fmu_path
+from conftest import ROOT
 
 SSD = ROOT / "models" / "satellite.ssd"
-MODELS = ["Orbit", "GeomagneticField", "AttitudeProfile", "EarthSensor", "Magnetometer",
-          "AttitudeDetermination"]
 ORBIT = 5680.0  # one 500 km orbit (period ~5670 s), 568 steps of 10 s
 STEP = 10.0
 
@@ -30,9 +28,6 @@ RECORD = ["Orbit.orbit.r_x", "Orbit.orbit.r_y", "Orbit.orbit.r_z", "Orbit.orbit.
           "AD.att.valid", "AD.att.status"]
 
 
-@pytest.fixture(scope="module")
-def fmus():
-    return {name: fmu_path(name) for name in MODELS}
 
 
 def master_run(algorithm, variants=(), parameters=None, stop_time=ORBIT, step=STEP, record=RECORD):

@@ -6,16 +6,9 @@ import numpy as np
 import pytest
 
 from satfmu.fmi.master import System, SystemStructureError
-from conftest import ROOT, fmu_path
+from conftest import ROOT
 
 SSD = ROOT / "models" / "satellite.ssd"
-MODELS = ["Orbit", "GeomagneticField", "AttitudeProfile", "EarthSensor", "Magnetometer",
-          "AttitudeDetermination"]
-
-
-@pytest.fixture(scope="module")
-def fmus():
-    return {name: fmu_path(name) for name in MODELS}
 
 
 @pytest.fixture(scope="module")

@@ -1,27 +1,20 @@
 """Monte Carlo studies: Dask and serial agree, resume, failures recorded, fast path agrees,
 and the FMU's predicted sigma matches Monte Carlo over a grid."""
 import math
-import shutil
 import sys
 
 import numpy as np
 import pytest
 
 from satfmu.errors import InvalidParameterError
-from satfmu.fmi.montecarlo import read_table, run_study
+from satfmu.fmi.montecarlo import run_study
 from satfmu.study import Study, sample
-from conftest import ROOT, fmu_path
+from conftest import ROOT
 
 sys.path.insert(0, str(ROOT / "examples"))
 import covariance_check  # noqa: E402
 
-MODELS = ["Orbit", "GeomagneticField", "AttitudeProfile", "EarthSensor", "Magnetometer",
-          "AttitudeDetermination"]
-
-
-@pytest.fixture(scope="module", autouse=True)
-def fmus():
-    return [fmu_path(m) for m in MODELS]
+pytestmark = pytest.mark.usefixtures("fmus")  # conftest: every FMU, built if missing
 
 
 def small_study(tmp_path, extra=""):
