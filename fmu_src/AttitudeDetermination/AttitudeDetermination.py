@@ -63,19 +63,19 @@ class AttitudeDetermination(Fmi2Slave):
           "8 invalid parameter; 9 paper-mode arcsin out of range; 99 internal error (logged)")
 
         d("yaw_mode", det.YAW_MODE_ATAN2, PARAMETER, "yaw from eq. 3: 1 paper (arcsin, "
-          "|yaw| < 90 deg), 2 atan2 (full range)")
+          "|yaw| < 90 deg), 2 atan2 (full range)", min=1, max=2)
         d("onboard_field_model", PAPER_DIPOLE, PARAMETER, "onboard field model: 1 paper dipole "
-          "(eq. 2), 2 tilted dipole (IGRF-14 degree 1), 3 IGRF-14")
-        d("igrf_degree", 13, PARAMETER, "truncation degree of the onboard IGRF-14 model (1..13)")
+          "(eq. 2), 2 tilted dipole (IGRF-14 degree 1), 3 IGRF-14", min=1, max=3)
+        d("igrf_degree", 13, PARAMETER, "truncation degree of the onboard IGRF-14 model (1..13)", min=1, max=13)
         d("dipole_moment", 7.7e15, PARAMETER, "dipole moment mu_e of the paper dipole "
-          "(mu0/4pi folded in)", "T.m3")
+          "(mu0/4pi folded in)", "T.m3", min=0.0)
         d("epoch", "2025-01-01T00:00:00Z", PARAMETER, "UTC date-time (ISO 8601) of FMU time 0, "
           "for IGRF and Earth rotation")
         d("sigma_es", math.radians(0.05), PARAMETER, "Earth-sensor 1-sigma error per angle, for "
-          "the yaw-sigma prediction", "rad")
+          "the yaw-sigma prediction", "rad", min=0.0)
         d("sigma_mag", 100e-9, PARAMETER, "magnetometer 1-sigma error per axis, for the yaw-sigma "
-          "prediction", "T")
-        d("geometry_min", 0.05, PARAMETER, "smallest geometry g at which the solution is valid", "1")
+          "prediction", "T", min=0.0)
+        d("geometry_min", 0.05, PARAMETER, "smallest geometry g at which the solution is valid", "1", min=0.0)
 
         self._last_good = [0.0] * 6 + [1.0, 0.0, 0.0, 0.0]
         self._model_error = None

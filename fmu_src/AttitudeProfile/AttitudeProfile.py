@@ -37,7 +37,7 @@ class AttitudeProfile(Fmi2Slave):
         for angle in ANGLES:
             d(f"amplitude_{angle}", 0.0, PARAMETER, f"amplitude of the {angle} oscillation", "rad")
         for angle in ANGLES:
-            d(f"period_{angle}", 600.0, PARAMETER, f"period of the {angle} oscillation, > 0", "s")
+            d(f"period_{angle}", 600.0, PARAMETER, f"period of the {angle} oscillation, > 0", "s", min=0.0)
         self._profile = None
 
     def check_parameters(self):

@@ -32,10 +32,10 @@ class EarthSensor(Fmi2Slave):
           "<= fov_limit, abs(pitch) < 90 deg", depends=INPUTS)
         d("bias_pitch", 0.0, PARAMETER, "constant pitch error", "rad")
         d("bias_roll", 0.0, PARAMETER, "constant roll error", "rad")
-        d("sigma", 0.0, PARAMETER, "white-noise 1-sigma per angle, >= 0", "rad")
+        d("sigma", 0.0, PARAMETER, "white-noise 1-sigma per angle, >= 0", "rad", min=0.0)
         d("seed", 1, PARAMETER, "noise seed (noise is a function of seed and communication time)")
         d("fov_limit", math.radians(30.0), PARAMETER, "field-of-view half-width: valid while the true "
-          "abs(pitch) and abs(roll) <= fov_limit, 0 < fov_limit <= pi", "rad")
+          "abs(pitch) and abs(roll) <= fov_limit, 0 < fov_limit <= pi", "rad", min=0.0, max=math.pi)
         self._last = [0.0, 0.0]
         self._sensor = None
 

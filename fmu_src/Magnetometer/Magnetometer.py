@@ -36,12 +36,12 @@ class Magnetometer(Fmi2Slave):
         for axis in AXES:
             d(f"misalignment_{axis}", 0.0, PARAMETER, f"axis misalignment angle about body {axis}: "
               f"M = R1(mx) R2(my) R3(mz) ~ I - [m x]", "rad")
-        d("sigma", 0.0, PARAMETER, "white-noise 1-sigma per axis, >= 0", "T")
+        d("sigma", 0.0, PARAMETER, "white-noise 1-sigma per axis, >= 0", "T", min=0.0)
         d("seed", 2, PARAMETER, "noise seed (noise is a function of seed and communication time)")
         d("saturation", 1e-4, PARAMETER, "measurement range: each axis is clipped to "
-          "+-saturation, > 0", "T")
+          "+-saturation, > 0", "T", min=0.0)
         d("quantum", 0.0, PARAMETER, "quantisation step: each axis is rounded to a multiple of it "
-          "(0 = off), >= 0", "T")
+          "(0 = off), >= 0", "T", min=0.0)
         self._last = [0.0, 0.0, 0.0]
         self._sensor = None
 

@@ -36,8 +36,8 @@ class Orbit(Fmi2Slave):
           depends=())
 
         d("altitude", 500e3, PARAMETER, "altitude above the 6371.2 km reference sphere (the IGRF "
-          "reference radius), > 0", "m")
-        d("inclination", math.radians(51.6), PARAMETER, "inclination to the ECI equator, 0..pi", "rad")
+          "reference radius), > 0", "m", min=0.0)
+        d("inclination", math.radians(51.6), PARAMETER, "inclination to the ECI equator, 0..pi", "rad", min=0.0, max=math.pi)
         d("raan", 0.0, PARAMETER, "right ascension of the ascending node at t = 0, ECI frame", "rad")
         d("u0", 0.0, PARAMETER, "argument of latitude at t = 0", "rad")
         d("j2", False, PARAMETER, "add the J2 secular drift of RAAN and argument of latitude")

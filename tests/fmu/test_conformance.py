@@ -145,3 +145,16 @@ def test_guid_changes_when_a_source_changes(edit, tmp_path, monkeypatch):
     else:
         assert member(edited).replace(guid(edited).encode(), b"") == \
             member(original).replace(guid(original).encode(), b"")
+
+
+@pytest.mark.parametrize("model,parameter,bounds", [
+    ("Orbit", "inclination", (0.0, 3.141592653589793)), ("Orbit", "altitude", (0.0, None)),
+    ("AttitudeDetermination", "yaw_mode", (1, 2)), ("AttitudeDetermination", "igrf_degree", (1, 13)),
+    ("GeomagneticField", "field_model", (1, 3)), ("Magnetometer", "sigma", (0.0, None)),
+])
+def test_parameter_ranges_are_declared_for_host_dialogs(model, parameter, bounds):
+    from fmpy import read_model_description
+    from conftest import fmu_path
+    v = {x.name: x for x in read_model_description(str(fmu_path(model))).modelVariables}[parameter]
+    kind = float if v.type == "Real" else int
+    assert (kind(v.min) if v.min is not None else None, kind(v.max) if v.max is not None else None) == bounds

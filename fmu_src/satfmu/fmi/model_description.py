@@ -51,6 +51,10 @@ def finish(xml_bytes, meta, capabilities, content_digest=b""):
     used = set()
     for v in variables:
         unit = meta[v.get("name")]["unit"]
+        typed = v.find("Real") if v.find("Real") is not None else v.find("Integer")
+        for bound in ("min", "max"):
+            if typed is not None and meta[v.get("name")].get(bound) is not None:
+                typed.set(bound, repr(meta[v.get("name")][bound]))
         real = v.find("Real")
         if real is not None:
             real.set("unit", unit)

@@ -35,7 +35,7 @@ import os
 import sys
 
 import pythonfmu
-from pythonfmu import Boolean, Fmi2Causality, Fmi2Variability, Integer, Real, String
+from pythonfmu import Boolean, DefaultExperiment, Fmi2Causality, Fmi2Variability, Integer, Real, String
 from pythonfmu.enums import Fmi2Initial, Fmi2Status
 
 from .. import __version__
@@ -76,6 +76,8 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
 
     author = "satfmu"
     version = __version__
+    #: One 500 km orbit (5677 s) at 10 s, for hosts that simulate an FMU alone.
+    default_experiment = DefaultExperiment(start_time=0.0, stop_time=5680.0, step_size=10.0)
     #: Run-time packages beyond the standard library and the bundled library
     #: (pip requirement strings); the build writes them to resources/requirements.txt.
     requirements = ()
@@ -101,12 +103,14 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
 
     # -- declaration ------------------------------------------------------------
     def declare(self, name, start, causality, description, unit=None, depends=None,
-                variability=None):
+                variability=None, min=None, max=None):
         """Declare one FMU variable, stored in attribute ``name`` with dots -> '_'.
 
         ``start`` fixes the type (float Real, int Integer, bool Boolean, str String).
         ``depends`` (outputs only) names the inputs the output depends on directly;
         None means all inputs, () none (it depends on time and parameters only).
+        ``min``/``max`` (Real and Integer) go into the modelDescription, for hosts'
+        parameter dialogs; the FMU checks its ranges itself all the same.
         """
         cls = _TYPES[type(start)]
         attr = name.replace(".", "_")
@@ -135,7 +139,7 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
                 self._fixed.add(var.value_reference)
         if cls is Real and unit is None:
             raise ValueError(f"{name}: every Real needs a unit")
-        self.meta[name] = {"unit": unit, "depends": depends}
+        self.meta[name] = {"unit": unit, "depends": depends, "min": min, "max": max}
         return var
 
     # -- hooks --------------------------------------------------------------------
