@@ -57,15 +57,18 @@ TRIVIAL = textwrap.dedent('''
 def exchange_loop(fmu, real_in, bool_in, real_out, bool_out, int_out, values, n):
     """n exchanges: set all inputs, doStep, get all outputs; seconds per exchange."""
     s = fmu.slave
+    start = fmu.bench_clock = getattr(fmu, "bench_clock", 0.0)  # the FMU's own time [s]
     t0 = time.perf_counter()
     for k in range(n):
         s.setReal(real_in, values[k % len(values)])
         s.setBoolean(bool_in, [True, True])
-        s.doStep(currentCommunicationPoint=k * 1.0, communicationStepSize=1.0)
+        s.doStep(currentCommunicationPoint=start + k * 1.0, communicationStepSize=1.0)
         s.getReal(real_out)
         s.getBoolean(bool_out)
         s.getInteger(int_out)
-    return (time.perf_counter() - t0) / n
+    elapsed = time.perf_counter() - t0
+    fmu.bench_clock = start + n * 1.0
+    return elapsed / n
 
 
 def attitude_inputs(count):

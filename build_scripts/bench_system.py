@@ -18,7 +18,7 @@ from satfmu.fmi.master import System  # noqa: E402
 RECORD = ["AD.att.yaw", "AD.triad.yaw", "Truth.truth.yaw", "AD.att.valid"]
 
 
-def raw_replay(system, steps, step):
+def raw_replay(system, steps, step, start):
     """The master's FMI calls for `steps` steps with fixed arguments, nothing else."""
     calls = []
     for node in system.order:
@@ -35,7 +35,7 @@ def raw_replay(system, steps, step):
             else:
                 fn(vrs, values)
         for fmu in fmus:
-            fmu.doStep(currentCommunicationPoint=k * step, communicationStepSize=step)
+            fmu.doStep(currentCommunicationPoint=start + k * step, communicationStepSize=step)
     return time.perf_counter() - t0
 
 
@@ -50,7 +50,7 @@ def main(argv=None):
         t0 = time.perf_counter()
         system.run(stop_time=float(args.steps), step=1.0, record=RECORD, progress=False)
         best_master = min(best_master, time.perf_counter() - t0)
-        best_raw = min(best_raw, raw_replay(system, args.steps, 1.0))
+        best_raw = min(best_raw, raw_replay(system, args.steps, 1.0, start=float(args.steps)))
     system.close()
     print(f"six-FMU system, {args.steps} macro steps of 1 s (Gauss-Seidel, {len(RECORD)} recorded):")
     print(f"  satfmu master        {best_master:7.3f} s   {args.steps / best_master:8.0f} macro steps/s")

@@ -56,16 +56,23 @@ def separate_yaw(b_B, a_O, pitch, roll, mode=YAW_MODE_ATAN2):
     mu2 = b_z sin phi - b_y cos phi = a_x0 sin psi - a_y0 cos psi follow from eq. 1;
     solving the 2x2 system gives eq. 3 and its cos companion.
     """
-    cth = math.cos(pitch)
+    return _separate_yaw(b_B, a_O, _trig(pitch, roll), mode, pitch)
+
+
+def _trig(pitch, roll):
+    return math.sin(pitch), math.cos(pitch), math.sin(roll), math.cos(roll)
+
+
+def _separate_yaw(b_B, a_O, trig, mode, pitch):
+    sth, cth, sph, cph = trig
     if cth < MIN_COS_PITCH:
         raise PitchSingularityError(
             f"es.pitch: expected |pitch| < 90 deg, got {math.degrees(pitch):.6g} deg")
-    sph, cph = math.sin(roll), math.cos(roll)
     g = a_O[0] * a_O[0] + a_O[1] * a_O[1]
     if g <= 1e-24 * dot(a_O, a_O):
         raise DegenerateGeometryError(
             "onboard field: expected a horizontal component, got a field along the vertical")
-    mu1 = b_B[0] + a_O[2] * math.sin(pitch)
+    mu1 = b_B[0] + a_O[2] * sth
     mu2 = b_B[2] * sph - b_B[1] * cph
     den = cth * g
     s = (mu1 * a_O[1] + mu2 * a_O[0] * cth) / den
@@ -120,14 +127,17 @@ def triad_vertical(b_B, a_O, pitch, roll):
     yaw = atan2(P a_y0 + mu2 a_x0, P a_x0 - mu2 a_y0). Tests hold this closed form
     to the general :func:`triad` and to scipy's ``align_vectors``.
     """
-    sth, cth = math.sin(pitch), math.cos(pitch)
-    sph, cph = math.sin(roll), math.cos(roll)
+    return _triad_yaw(b_B, a_O, _trig(pitch, roll)), pitch, roll
+
+
+def _triad_yaw(b_B, a_O, trig):
+    sth, cth, sph, cph = trig
     P = cth * b_B[0] + sth * (sph * b_B[1] + cph * b_B[2])
     mu2 = b_B[2] * sph - b_B[1] * cph
     if P * P + mu2 * mu2 <= 1e-24 * dot(b_B, b_B):
         raise DegenerateGeometryError(
             "TRIAD: expected a measured field off the vertical, got one along it")
-    return math.atan2(P * a_O[1] + mu2 * a_O[0], P * a_O[0] - mu2 * a_O[1]), pitch, roll
+    return math.atan2(P * a_O[1] + mu2 * a_O[0], P * a_O[0] - mu2 * a_O[1])
 
 
 def geometry(a_O, lam):
@@ -190,8 +200,7 @@ def predicted_yaw_sigma(b_B, a_O, pitch, roll, sigma_B, sigma_es, algorithm="sep
     paper's arcsin reads yaw from sin psi = (a_y0 P + a_x0 mu2) / g alone, so
     d yaw = (a_y0 dP + a_x0 d mu2) / (g cos psi): magnitude errors count too.
     """
-    trig = (math.sin(pitch), math.cos(pitch), math.sin(roll), math.cos(roll))
-    return _yaw_sigma(b_B, a_O, trig, sigma_B, sigma_es, algorithm)
+    return _yaw_sigma(b_B, a_O, _trig(pitch, roll), sigma_B, sigma_es, algorithm)
 
 
 def _yaw_sigma(b_B, a_O, trig, sigma_B, sigma_es, algorithm):
@@ -284,9 +293,9 @@ def determine(pitch, roll, b_B, a_O, lam, mode=YAW_MODE_ATAN2, sigma_es=0.0,
     if g < geometry_min:
         raise DegenerateGeometryError(
             f"att.geometry: expected g >= geometry_min = {geometry_min:g}, got {g:.6g}")
-    yaw = separate_yaw(b_B, a_O, pitch, roll, mode)
-    t_yaw = triad_vertical(b_B, a_O, pitch, roll)[0]
-    trig = (math.sin(pitch), math.cos(pitch), math.sin(roll), math.cos(roll))
+    trig = _trig(pitch, roll)
+    yaw = _separate_yaw(b_B, a_O, trig, mode, pitch)
+    t_yaw = _triad_yaw(b_B, a_O, trig)
     sigma = _yaw_sigma(b_B, a_O, trig, sigma_mag, sigma_es,
                        "paper" if mode == YAW_MODE_PAPER else "separate")
     t_sigma = _yaw_sigma(b_B, a_O, trig, sigma_mag, sigma_es, "triad")

@@ -91,6 +91,7 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
         self._attr = {}         # value reference -> attribute name
         self._readable = {Real: {}, Integer: {}, Boolean: {}, String: {}}  # per type: vr -> attr
         self._writable = {Real: {}, Integer: {}, Boolean: {}, String: {}}
+        self._writable_running = {Real: {}, Integer: {}, Boolean: {}, String: {}}  # less fixed ones
         self._inputs = []
         self._parameters = []   # attribute names of the parameters
         self._checked = None    # parameter values check_parameters last saw
@@ -99,6 +100,7 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
         self._terminated = False
         self._fixed = set()     # value references of fixed parameters
         self._problem = None    # the kind of problem last reported (see report)
+        self._advances = type(self).advance is not Fmi2Slave.advance  # skip a no-op hook per step
         self.time = 0.0
 
     # -- declaration ------------------------------------------------------------
@@ -131,6 +133,8 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
         self._readable[cls][var.value_reference] = attr
         if setter is not None:
             self._writable[cls][var.value_reference] = attr
+            if variability != Fmi2Variability.fixed:
+                self._writable_running[cls][var.value_reference] = attr
         if causality == INPUT:
             self._inputs.append(name)
         elif causality == PARAMETER:
@@ -173,23 +177,11 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
         self._terminated = True
 
     def do_step(self, current_time, step_size):
-        if not self._initialized:
-            self.log("doStep: expected a call after exitInitializationMode, got one before",
-                     Fmi2Status.discard)
-            return False
-        if self._terminated:
-            self.log("doStep: expected a call before fmi2Terminate, got one after",
-                     Fmi2Status.discard)
-            return False
-        if not (step_size > 0.0 and math.isfinite(step_size)):
-            self.log(f"doStep: expected a step size > 0 s, got {step_size!r}", Fmi2Status.discard)
-            return False
-        if abs(current_time - self.time) > 1e-9 * max(1.0, abs(self.time)):
-            # (a rollback restores self.time with the FMU state, so it steps on from there)
-            self.log(f"doStep: expected currentCommunicationPoint = {self.time!r} s, the end of "
-                     f"the last step, but was {current_time!r} s", Fmi2Status.discard)
-            return False
-        if self._guard(self.advance, current_time, step_size) is False:
+        t = self.time
+        if not (self._initialized and not self._terminated and 0.0 < step_size < math.inf
+                and -1e-9 * max(1.0, abs(t)) <= current_time - t <= 1e-9 * max(1.0, abs(t))):
+            return self._refuse_step(current_time, step_size)
+        if self._advances and self._guard(self.advance, current_time, step_size) is False:
             return False
         self.time = current_time + step_size
         self._dirty = True
@@ -204,6 +196,20 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
         text or a segmentation fault. '%%' prints as '%'.
         """
         super().log(str(msg).replace("%", "%%"), status, category)
+
+    def _refuse_step(self, current_time, step_size):
+        """Log why a doStep cannot be taken; doStep then returns fmi2Discard."""
+        if not self._initialized:
+            reason = "expected a call after exitInitializationMode, got one before"
+        elif self._terminated:
+            reason = "expected a call before fmi2Terminate, got one after"
+        elif not (step_size > 0.0 and math.isfinite(step_size)):
+            reason = f"expected a step size > 0 s, got {step_size!r}"
+        else:  # (a rollback restores self.time with the FMU state, so it steps on from there)
+            reason = (f"expected currentCommunicationPoint = {self.time!r} s, the end of the "
+                      f"last step, but was {current_time!r} s")
+        self.log(f"doStep: {reason}", Fmi2Status.discard)
+        return False
 
     def _guard(self, hook, *args):
         """Call a model hook; turn an unexpected exception into a logged fmi2Error."""
@@ -269,19 +275,21 @@ class Fmi2Slave(pythonfmu.Fmi2Slave):
             raise self._to_host(RuntimeError(
                 f"set{cls.__name__}: expected a call before fmi2Terminate, got one after "
                 f"(value references {list(vrs)}); nothing was set"))
-        if self._initialized and not self._fixed.isdisjoint(vrs):
-            names = [self.vars[vr].name for vr in vrs if vr in self._fixed]
-            raise self._to_host(RuntimeError(
-                f"set{cls.__name__}: expected a tunable variable after exitInitializationMode, got "
-                f"the fixed parameter(s) {names} (FMI 2.0: fixed parameters are set before); "
-                "nothing was set"))
-        attr = self._writable[cls]
+        # after initialisation the fixed parameters are not in the table: no cost per call
+        attr = (self._writable_running if self._initialized else self._writable)[cls]
         try:
             for vr, value in zip(vrs, values):
                 setattr(self, attr[vr], value)
         except KeyError as exc:
-            self._dirty = True  # the values before the unknown reference are set
-            raise self._to_host(KeyError(f"set{cls.__name__}: value reference {exc} is not a settable "
+            self._dirty = True
+            vr = exc.args[0]
+            what = "the values before it in the call are set" if list(vrs).index(vr) else "nothing was set"
+            if self._initialized and vr in self._fixed:
+                raise self._to_host(RuntimeError(
+                    f"set{cls.__name__}: expected a tunable variable after exitInitializationMode, "
+                    f"got the fixed parameter(s) ['{self.vars[vr].name}'] (FMI 2.0: fixed "
+                    f"parameters are set before); {what}")) from None
+            raise self._to_host(KeyError(f"set{cls.__name__}: value reference {vr} is not a settable "
                                          f"{cls.__name__} variable (input or parameter) of "
                                          f"{self.modelName}")) from None
         self._dirty = True
