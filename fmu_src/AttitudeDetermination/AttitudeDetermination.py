@@ -8,7 +8,8 @@ import math
 from satfmu import determination as det
 from satfmu.errors import (STATUS_EARTH_SENSOR_INVALID, STATUS_MAGNETOMETER_INVALID,
                            STATUS_OK, SatfmuError)
-from satfmu.field_models import PAPER_DIPOLE, FieldModel, parse_epoch
+from satfmu.field_models import FieldModel, parse_epoch
+from satfmu.fmi.parameters import declare_field_model
 from satfmu.fmi.slave import INPUT, OUTPUT, PARAMETER, Fmi2Slave
 
 STATUS_TEXT = {
@@ -64,13 +65,7 @@ class AttitudeDetermination(Fmi2Slave):
 
         d("yaw_mode", det.YAW_MODE_ATAN2, PARAMETER, "yaw from eq. 3: 1 paper (arcsin, "
           "|yaw| < 90 deg), 2 atan2 (full range)", min=1, max=2)
-        d("onboard_field_model", PAPER_DIPOLE, PARAMETER, "onboard field model: 1 paper dipole "
-          "(eq. 2), 2 tilted dipole (IGRF-14 degree 1), 3 IGRF-14", min=1, max=3)
-        d("igrf_degree", 13, PARAMETER, "truncation degree of the onboard IGRF-14 model (1..13)", min=1, max=13)
-        d("dipole_moment", 7.7e15, PARAMETER, "dipole moment mu_e of the paper dipole "
-          "(mu0/4pi folded in)", "T.m3", min=0.0)
-        d("epoch", "2025-01-01T00:00:00Z", PARAMETER, "UTC date-time (ISO 8601) of FMU time 0, "
-          "for IGRF and Earth rotation")
+        declare_field_model(self, "onboard_field_model", role="onboard ")
         d("sigma_es", math.radians(0.05), PARAMETER, "Earth-sensor 1-sigma error per angle, for "
           "the yaw-sigma prediction", "rad", min=0.0)
         d("sigma_mag", 100e-9, PARAMETER, "magnetometer 1-sigma error per axis, for the yaw-sigma "

@@ -4,8 +4,9 @@ Thin wrapper: variables and library calls only. Equations, interface table and
 limits: readme.md beside this file.
 """
 from satfmu.errors import InvalidParameterError, SatfmuError
-from satfmu.field_models import PAPER_DIPOLE, FieldModel, parse_epoch
-from satfmu.fmi.slave import INPUT, OUTPUT, PARAMETER, Fmi2Slave
+from satfmu.field_models import FieldModel, parse_epoch
+from satfmu.fmi.parameters import declare_field_model
+from satfmu.fmi.slave import INPUT, OUTPUT, Fmi2Slave
 from satfmu.frames import mat_vec, orbital_frame
 
 
@@ -31,13 +32,7 @@ class GeomagneticField(Fmi2Slave):
         d("field.valid", False, OUTPUT, "field computed from the current inputs; when false the "
           "field outputs hold the last valid values")
 
-        d("field_model", PAPER_DIPOLE, PARAMETER, "field model: 1 paper dipole (eq. 2, along the "
-          "spin axis), 2 tilted dipole (IGRF-14 degree 1), 3 IGRF-14", min=1, max=3)
-        d("igrf_degree", 13, PARAMETER, "truncation degree of the IGRF-14 model (1..13)", min=1, max=13)
-        d("dipole_moment", 7.7e15, PARAMETER, "dipole moment mu_e of the paper dipole "
-          "(mu0/4pi folded in)", "T.m3", min=0.0)
-        d("epoch", "2025-01-01T00:00:00Z", PARAMETER, "UTC date-time (ISO 8601) of FMU time 0, "
-          "for IGRF and Earth rotation")
+        declare_field_model(self)
         self._last = [0.0] * 6
         self._field = None
         self._epoch = 0.0

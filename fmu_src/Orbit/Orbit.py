@@ -7,6 +7,7 @@ import math
 
 from satfmu.errors import SatfmuError
 from satfmu.field_models import parse_epoch
+from satfmu.fmi.parameters import declare_epoch
 from satfmu.fmi.slave import OUTPUT, PARAMETER, Fmi2Slave
 from satfmu.orbit import CircularOrbit
 
@@ -41,8 +42,7 @@ class Orbit(Fmi2Slave):
         d("raan", 0.0, PARAMETER, "right ascension of the ascending node at t = 0, ECI frame", "rad")
         d("u0", 0.0, PARAMETER, "argument of latitude at t = 0", "rad")
         d("j2", False, PARAMETER, "add the J2 secular drift of RAAN and argument of latitude")
-        d("epoch", "2025-01-01T00:00:00Z", PARAMETER, "UTC date-time (ISO 8601) of FMU time 0, "
-          "at which the elements hold")
+        declare_epoch(self, "at which the elements hold")
         self._orbit = None
 
     def check_parameters(self):
