@@ -17,23 +17,18 @@ from pathlib import Path
 import numpy as np
 
 from satfmu import vectorized
+from satfmu.dipole import DIPOLE_MOMENT
+from satfmu.orbit import CircularOrbit
 from satfmu.fmi.host import FmuInstance
 
 ROOT = Path(__file__).resolve().parents[1]
 FMU = ROOT / "models" / "AttitudeDetermination.fmu"
 OUT = ROOT / "results" / "covariance"
 GRADES = ((0.05, 100e-9), (0.2, 30e-9), (0.01, 300e-9))  # (Earth sensor [deg], magnetometer [T])
-MU_EARTH, RADIUS = 3.986004418e14, 6871.2e3
+ALTITUDE = 500e3  # [m]
 INPUTS = ["es.pitch", "es.roll", "mag.B_x", "mag.B_y", "mag.B_z", "orbit.r_x", "orbit.r_y", "orbit.r_z",
           "orbit.v_x", "orbit.v_y", "orbit.v_z"]
 OUTPUTS = ["att.yaw", "triad.yaw", "att.yaw_sigma", "triad.yaw_sigma", "att.valid"]
-
-
-def state(u, inc):
-    speed = math.sqrt(MU_EARTH / RADIUS)
-    r = RADIUS * np.array([math.cos(u), math.sin(u) * math.cos(inc), math.sin(u) * math.sin(inc)])
-    v = speed * np.array([-math.sin(u), math.cos(u) * math.cos(inc), math.cos(u) * math.sin(inc)])
-    return r, v
 
 
 def grid(us=(0, 40, 75, 120, 160, 200, 250, 300), incs=(30, 51.6, 70, 97.5), grades=GRADES):
@@ -55,8 +50,9 @@ def run(points=None, samples=2000, seed=7, out_dir=OUT, show_plot=False):
             s_es = math.radians(s_es_deg)
             fmu.slave.reset()
             fmu.initialize(sigma_es=s_es, sigma_mag=s_B, yaw_mode=2)
-            r, v = state(math.radians(u_deg), math.radians(inc_deg))
-            lam = 7.7e15 / RADIUS ** 3
+            orbit = CircularOrbit(ALTITUDE, math.radians(inc_deg), u0=math.radians(u_deg))
+            r, v, _ = orbit.state(0.0)
+            lam = DIPOLE_MOMENT / orbit.radius ** 3
             a_O = vectorized.paper_dipole_O(np.array([math.radians(u_deg)]), np.array([math.radians(inc_deg)]), lam)
             b_B = (C @ a_O[0]) + rng.normal(0, s_B, (samples, 3))
             pitch = truth[1] + rng.normal(0, s_es, samples)

@@ -13,12 +13,12 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 from satfmu import dipole, frames
+from satfmu.orbit import CircularOrbit
 
 FMU = Path(__file__).resolve().parents[1] / "models" / "AttitudeDetermination.fmu"
-MU_EARTH = 3.986004418e14  # [m^3/s^2]
 
 
-def run(fmu=FMU, inclination_deg=51.6, altitude=500e3, step=60.0, show_plot=False):
+def run(fmu=FMU, inclination_deg=51.6, altitude=500e3, step=60.0):
     """Step the FMU over one orbit; return rows (t [s], u [deg], yaw err sep, TRIAD [deg])."""
     md = read_model_description(str(fmu))
     vr = {v.name: v.valueReference for v in md.modelVariables}
@@ -34,13 +34,10 @@ def run(fmu=FMU, inclination_deg=51.6, altitude=500e3, step=60.0, show_plot=Fals
     outputs = [vr[n] for n in ("att.yaw", "triad.yaw")]
     yaw, pitch, roll = (math.radians(a) for a in (5.0, 3.0, 4.0))
     C_BO = frames.dcm_from_euler321(yaw, pitch, roll)
-    radius, inc = 6371.2e3 + altitude, math.radians(inclination_deg)
-    n = math.sqrt(MU_EARTH / radius ** 3)          # mean motion [rad/s]
+    orbit = CircularOrbit(altitude, math.radians(inclination_deg))
     rows, t = [], 0.0
-    while t <= 2 * math.pi / n:
-        u = n * t
-        r = (radius * math.cos(u), radius * math.sin(u) * math.cos(inc), radius * math.sin(u) * math.sin(inc))
-        v = tuple(radius * n * c for c in (-math.sin(u), math.cos(u) * math.cos(inc), math.cos(u) * math.sin(inc)))
+    while t <= 2 * math.pi / orbit.u_dot:           # one orbit
+        r, v, u = orbit.state(t)                    # ECI position [m], velocity [m/s]
         a_O, _ = dipole.paper_dipole_from_state(r, v)
         b_B = list(frames.mat_vec(C_BO, a_O))
         b_B[0] *= 1.05                              # 5 % scale factor error on magnetometer x

@@ -14,20 +14,20 @@ from pathlib import Path
 import numpy as np
 
 from satfmu import vectorized
+from satfmu.orbit import MU_EARTH, R_REF
 from satfmu.fmi.master import System, write_csv
 
 ROOT = Path(__file__).resolve().parents[1]
 SSD = ROOT / "models" / "satellite.ssd"
 OUT = ROOT / "results" / "paper"
 INCLINATIONS = (30.0, 51.6, 70.0, 85.0, 97.5)
-MU_EARTH, R_REF = 3.986004418e14, 6371.2e3
 TRUE_ANGLES = (5.0, 3.0, 4.0)
 RECORD = ["Orbit.orbit.u", "Truth.truth.yaw", "AD.att.yaw", "AD.triad.yaw", "AD.att.valid",
           "AD.att.geometry"]
 
 
 def orbit_period(altitude):
-    return 2 * math.pi * math.sqrt((R_REF + altitude) ** 3 / MU_EARTH)
+    return 2 * math.pi * math.sqrt((R_REF + altitude) ** 3 / MU_EARTH)  # [s]
 
 
 def wrap_deg(x):
